@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from slidingmode.compiled import compiled
 
 
-@njit(cache=True)
+@compiled
 def sign(x: float) -> float:
     """sign(x) with sign(0) = 0, as in the thesis."""
     if x > 0.0:
@@ -21,7 +21,7 @@ def sign(x: float) -> float:
     return 0.0
 
 
-@njit(cache=True)
+@compiled
 def spow(x: float, p: float) -> float:
     """Signed power ``|x|^p sign(x)`` (written ``⌈x⌋^p`` in the HOSM literature).
 
@@ -38,7 +38,7 @@ def spow(x: float, p: float) -> float:
     return 0.0
 
 
-@njit(cache=True)
+@compiled
 def sat(x: float, delta: float) -> float:
     """Saturation (1.26): sign(x) if |x| > delta, x/delta otherwise."""
     if x > delta:
@@ -48,7 +48,7 @@ def sat(x: float, delta: float) -> float:
     return x / delta
 
 
-@njit(cache=True)
+@compiled
 def switching(kind: int, x: float, delta: float) -> float:
     """Switching function of first-order SMC: 0 sign, 1 sat (1.26), 2 atan (1.27), 3 tanh (1.28)."""
     if kind == 0:

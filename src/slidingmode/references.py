@@ -11,10 +11,10 @@ from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit
 
 from slidingmode import validation
 from slidingmode.block import Block, as_params
+from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
 from slidingmode.registry import register
@@ -38,7 +38,7 @@ class Reference(Block):
         return r
 
 
-@njit(cache=True)
+@compiled
 def sines_core(t, p, r):
     """r = offset + sum_k A_k sin(omega_k t + phi_k), derivatives exact.
 
@@ -94,7 +94,7 @@ class Sines(Reference):
                          phases=phases)
 
 
-@njit(cache=True)
+@compiled
 def square_core(t, p, r):
     """r = A sign(sin(omega t + phi)); derivatives 0 between the jumps."""
     r[0] = p[0] * sign(math.sin(p[1] * t + p[2]))

@@ -21,10 +21,10 @@ from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike
 
 from slidingmode.block import Block, as_params
+from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
 from slidingmode.registry import register
 
@@ -81,7 +81,7 @@ class Scheme(Block):
         raise NotImplementedError
 
 
-@njit(cache=True)
+@compiled
 def linear_sliding(t, z, r, p, st, s):
     """s_i = sum_j C_ij e_j with e_j = z_j - r^(j) (r^(j) = 0 for j > 3).
 
@@ -97,7 +97,7 @@ def linear_sliding(t, z, r, p, st, s):
         s[i] = acc
 
 
-@njit(cache=True)
+@compiled
 def direct_input(t, z, r, u, p, st, w):
     """w = u: the controller drives the plant input directly."""
     for i in range(w.size):

@@ -16,11 +16,10 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
 from slidingmode.applications.base import Scheme, nominal_plant
 from slidingmode.block import as_params
+from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
 from slidingmode.plants.electropneumatic import (
     AREA,
@@ -48,14 +47,14 @@ VELOCITY_NAMES = ("v", "y_d1")
 ACCELERATION_NAMES = ("v_dot", "y_d2")
 
 
-@njit(cache=True)
+@compiled
 def nominal_acceleration(t, p_P, p_N, v, p, i0):
     """v' of the nominal model (9.1): (S (p_P - p_N) - b_v v - F_ext) / M."""
     return (p[i0 + AREA] * (p_P - p_N) - p[i0 + FRICTION] * v
             - external_force(t, p[i0:])) / p[i0 + MASS]
 
 
-@njit(cache=True)
+@compiled
 def model_acceleration(t, p_P, p_N, v, y, p, i0):
     """v' of the nominal model with the end cap's reaction: 0 while resting on a stop
     and pushed outwards, else :func:`nominal_acceleration`."""
@@ -63,7 +62,7 @@ def model_acceleration(t, p_P, p_N, v, y, p, i0):
     return stop_acceleration(y, v, nominal_acceleration(t, p_P, p_N, v, p, i0), -stroke, stroke)
 
 
-@njit(cache=True)
+@compiled
 def psi_phi(t, p_P, p_N, v, y, lam, r, p, i0):
     """Psi_Nom and Phi_Nom of (9.9) (lambda > 0) or (9.17) (lambda = 0) at the estimates.
 
@@ -94,7 +93,7 @@ def psi_phi(t, p_P, p_N, v, y, lam, r, p, i0):
     return psi, phi_plus, phi_minus
 
 
-@njit(cache=True)
+@compiled
 def _acceleration(t, z, p):
     """v' from its estimate when the estimator gives one, else from the nominal model
     (with the end cap's reaction: no acceleration while pushed against a stop)."""
@@ -105,7 +104,7 @@ def _acceleration(t, z, p):
                               z[int(p[I_Y])], p, NOMINAL)
 
 
-@njit(cache=True)
+@compiled
 def pneumatic_sliding(t, z, r, p, st, s):
     """(9.7) and its derivative for order 2; (9.15) and two derivatives for order 3."""
     e = z[int(p[I_Y])] - r[0]
@@ -123,7 +122,7 @@ def pneumatic_sliding(t, z, r, p, st, s):
         s[2] = _acceleration(t, z, p) - r[2]
 
 
-@njit(cache=True)
+@compiled
 def pneumatic_equivalent_control(t, z, r, u, p, st, w):
     """w = Phi_Nom^-1 (-Psi_Nom + u), (9.11) and (9.19); sign(w) = sign(u - Psi_Nom)."""
     psi, phi_plus, phi_minus = psi_phi(

@@ -5,11 +5,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from numba import njit
-
 from slidingmode import registry, validation
 from slidingmode.applications.base import Scheme
 from slidingmode.applications.electropneumatic import ElectropneumaticRD2, ElectropneumaticRD3
+from slidingmode.compiled import compiled
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.differentiators.twisting_like import TwistingLike
 from slidingmode.errors import ParameterError
@@ -33,7 +32,7 @@ RESPONSE_TOLERANCE = 5.0e-3  # m: converged once |y - y_ref| stays below 5 mm (S
 WAVEFORM_CHANGES = (0.0, 20.0, 30.0)  # s, instants after which response times are measured
 
 
-@njit(cache=True)
+@compiled
 def benchmark_reference_core(t, p, r):
     """(9.5): A cos(omega_1 t) up to t_1, 0 until t_2, A cos(omega_2 t) after.
 

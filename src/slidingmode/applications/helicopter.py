@@ -25,11 +25,10 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from slidingmode import registry, validation
 from slidingmode.applications.base import Scheme, nominal_plant
 from slidingmode.block import as_params
+from slidingmode.compiled import compiled
 from slidingmode.controllers.multi_loop import MultiLoop
 from slidingmode.errors import ParameterError
 from slidingmode.plants import helicopter as heli
@@ -49,7 +48,7 @@ STATES = ("epsilon", "epsilon_dot", "theta", "theta_dot", "psi", "psi_dot")
 LOOPS = ("psi", "epsilon", "theta")
 
 
-@njit(cache=True)
+@compiled
 def turned_eight(t, p):
     """(psi_d, psi_d', psi_d'', eps_d, eps_d', eps_d''): two sine waves, the elevation
     period twice the travel period (Section 10.5)."""
@@ -61,7 +60,7 @@ def turned_eight(t, p):
             p[EPS_OFFSET] + b * se, b * v * ce, -b * v * v * se)
 
 
-@njit(cache=True)
+@compiled
 def _advance_pitch_filter(t, p, st):
     """Advance the theta_d filter state ``st`` to ``t`` with its input held (exact solution)."""
     h = t - st[T_PREV]
@@ -76,13 +75,13 @@ def _advance_pitch_filter(t, p, st):
     st[T_PREV] = t
 
 
-@njit(cache=True)
+@compiled
 def _pitch_filter_acceleration(p, st):
     w = p[OMEGA_F]
     return w * w * (st[THETA_RAW] - st[THETA_F]) - 2.0 * w * st[THETA_F_DOT]
 
 
-@njit(cache=True)
+@compiled
 def helicopter_sliding(t, z, r, p, st, s):
     """(10.31) with the theta_d filter advanced to ``t``; ``s[3]``, when present,
     records the filtered theta_d."""
@@ -97,7 +96,7 @@ def helicopter_sliding(t, z, r, p, st, s):
         s[3] = st[THETA_F]
 
 
-@njit(cache=True)
+@compiled
 def helicopter_decoupling(t, z, r, u, p, st, w):
     """(10.33), (10.8), (10.10)-(10.11), (10.13) and (10.4): (w1*, w2*, w2) -> (V_f, V_b);
     the new theta_d (10.13) becomes the filter's input ``st[THETA_RAW]``."""

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.switching_gain import (
@@ -39,7 +38,7 @@ from slidingmode.registry import register
 GAIN = SG_STATE  # state index of the adapted gain K_m (K_m^i for adaptive TWLC)
 
 
-@njit(cache=True)
+@compiled
 def adaptive_smofc_core(t, s, p, st, info, u):
     """(7.5)-(7.9) with (7.9) integrated over each sample; ``info = (K, large, K_m)``.
 
@@ -109,7 +108,7 @@ class AdaptiveSecondOrderOutputFeedback(Controller):
                                  "Theorem 7.1")]
 
 
-@njit(cache=True)
+@compiled
 def adaptive_twisting_like_core(t, s, p, st, info, u):
     """(7.18)-(7.25); ``info = (K, large, tau, K_m)``.
 

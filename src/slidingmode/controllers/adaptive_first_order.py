@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
     Bounds,
@@ -19,7 +18,7 @@ from slidingmode.numerics import sign
 from slidingmode.registry import register
 
 
-@njit(cache=True)
+@compiled
 def adaptive_first_order_core(t, s, p, st, info, u):
     """u_k = -K_k sign(sigma_k) (1.47), then one step of (1.49) at Te.
 

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
     Bounds,
@@ -25,7 +24,7 @@ SWITCHING_FUNCTIONS = ("sign", "sat", "atan", "tanh")
 SLOPE_AT_ZERO = {"sat": 1.0, "atan": 2.0 / math.pi, "tanh": 1.0}
 
 
-@njit(cache=True)
+@compiled
 def first_order_core(t, s, p, st, info, u):
     """u = -K v(sigma, delta), v one of sign (1.18), sat (1.26), atan (1.27), tanh (1.28)."""
     u[0] = -p[0] * switching(int(p[1]), s[0], p[2])

@@ -9,9 +9,8 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.switching_gain import (
@@ -27,7 +26,7 @@ from slidingmode.registry import register
 INTEGRAL = SG_STATE  # state index of v(kTe)
 
 
-@njit(cache=True)
+@compiled
 def integral_twisting_like_core(t, s, p, st, info, u):
     """(10.17)-(10.24); ``info = (K, large, tau, v, v_dot)``.
 

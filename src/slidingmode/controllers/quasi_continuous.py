@@ -5,9 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
     Bounds,
@@ -24,7 +23,7 @@ from slidingmode.registry import register
 DEFAULT_BETAS = {1: (), 2: (1.0,), 3: (1.0, 2.0)}
 
 
-@njit(cache=True)
+@compiled
 def quasi_continuous_core(t, s, p, st, info, u):
     """u = -alpha psi_{r-1,r}(sigma, ..., sigma^(r-1)) by the recursion (1.41)-(1.42).
 

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
     Bounds,
@@ -21,7 +20,7 @@ from slidingmode.numerics import sign, spow
 from slidingmode.registry import register
 
 
-@njit(cache=True)
+@compiled
 def super_twisting_core(t, s, p, st, info, u):
     """u_k = -lambda |sigma_k|^(1/2) sign(sigma_k) + u1_k, then one step of u1' (1.38).
 

@@ -28,9 +28,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import Bounds, Condition
@@ -53,7 +52,7 @@ STARTED = 4  # 1 once a sample has been seen (no sign change at the first)
 SG_STATE = 5
 
 
-@njit(cache=True)
+@compiled
 def detect_sign_change(x, st):
     """Detect ``sign(x(kTe)) != sign(x((k-1)Te))`` (3.7), (3.44); update the counters.
 
@@ -72,13 +71,13 @@ def detect_sign_change(x, st):
     return changed
 
 
-@njit(cache=True)
+@compiled
 def gain_extremes(K_m, gamma, a_M, b_m, b_M):
     """(3.6): ``(K_m^max, K_m^min, K_M^max, K_M^min)`` of the small and large gains."""
     return (b_M * K_m + a_M, b_m * K_m - a_M, gamma * b_M * K_m + a_M, gamma * b_m * K_m - a_M)
 
 
-@njit(cache=True)
+@compiled
 def twisting_like_samples(n_large, n_small, K_m, gamma, a_M, b_m, b_M):
     """Large-gain samples ``tau_i / Te`` of (4.5)-(4.8) from the previous interval.
 
@@ -97,7 +96,7 @@ def twisting_like_samples(n_large, n_small, K_m, gamma, a_M, b_m, b_M):
     return max(n, 1.0)
 
 
-@njit(cache=True)
+@compiled
 def plan_large_gain(policy, K_m, gamma, a_M, b_m, b_M, st):
     """At a detection T_s^i: set the large-gain samples of the new interval.
 
@@ -112,7 +111,7 @@ def plan_large_gain(policy, K_m, gamma, a_M, b_m, b_M, st):
         st[PLANNED] = twisting_like_samples(n_large, n_small, K_m, gamma, a_M, b_m, b_M)
 
 
-@njit(cache=True)
+@compiled
 def apply_switching_gain(K_m, gamma, large, x, info, u):
     """(3.1)-(3.2): ``u = -K sign(x)`` with ``K = gamma K_m`` if large else ``K_m``."""
     K = gamma * K_m if large else K_m
@@ -121,7 +120,7 @@ def apply_switching_gain(K_m, gamma, large, x, info, u):
     info[1] = 1.0 if large else 0.0
 
 
-@njit(cache=True)
+@compiled
 def sign_triggered_step(policy, K_m, gamma, a_M, b_m, b_M, x, st, info, u):
     """One sample of 2SMOFC or TWLC on the sliding variable ``x``; returns the large flag.
 
@@ -136,7 +135,7 @@ def sign_triggered_step(policy, K_m, gamma, a_M, b_m, b_M, x, st, info, u):
     return large
 
 
-@njit(cache=True)
+@compiled
 def switching_gain_core(t, s, p, st, info, u):
     """(3.1)-(3.2) with the T_H policy ``p[2]``; ``info = (K, large[, tau])``.
 

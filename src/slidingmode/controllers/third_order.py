@@ -11,9 +11,9 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
 
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.switching_gain import (
@@ -33,7 +33,7 @@ GAIN = SG_STATE  # state index of K_m
 LAYER = SG_STATE + 1  # state index of the layer (1 or 2) at the previous sample
 
 
-@njit(cache=True)
+@compiled
 def third_order_core(t, s, p, st, info, u):
     """(8.5)-(8.12) with the adaptation (8.38); ``info = (K, large, layer, sigma_bar, K_m)``.
 

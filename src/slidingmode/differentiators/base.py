@@ -18,20 +18,20 @@ from collections.abc import Callable
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike
 
 from slidingmode.block import Block, as_params
+from slidingmode.compiled import compiled
 
 
-@njit(cache=True)
+@compiled
 def pass_through(t, y, p, st, z):
     """z = y."""
     for i in range(z.size):
         z[i] = y[i]
 
 
-@njit(cache=True)
+@compiled
 def stateless_reset(y0, p, st):
     """Nothing to initialise."""
     return

@@ -11,16 +11,15 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.differentiators.single_channel import Differentiator, copy_other_channels
 from slidingmode.registry import register
 
 P_ORDER, P_TE = 1, 2
 
 
-@njit(cache=True)
+@compiled
 def euler_core(t, y, p, st, z):
     """One sample of repeated backward differences; ``st`` holds the previous ``z_i``.
 
@@ -41,7 +40,7 @@ def euler_core(t, y, p, st, z):
     copy_other_channels(y, channel, z, n + 1)
 
 
-@njit(cache=True)
+@compiled
 def euler_reset(y0, p, st):
     """A signal at rest before the first sample: ``z = (f(0), 0, ..., 0)``."""
     f0 = y0[int(p[0])]

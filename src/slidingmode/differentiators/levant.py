@@ -38,9 +38,9 @@ import math
 from fractions import Fraction
 
 import numpy as np
-from numba import njit
 
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.differentiators import levant_gains
 from slidingmode.differentiators.single_channel import Differentiator, copy_other_channels
 from slidingmode.errors import ParameterError
@@ -61,13 +61,13 @@ S_Z, S_CORR, S_V, S_W = range(4)
 N_STATE_BLOCKS = 4
 
 
-@njit(cache=True)
+@compiled
 def _block(p, b):
     """Start of parameter block ``b``."""
     return HEADER + b * (int(p[P_ORDER]) + 1)
 
 
-@njit(cache=True)
+@compiled
 def _euler_corrections(f, p, st):
     """``z_i' - z_{i+1}`` of (1.50) or (1.51) at the state ``z``, into the CORR block."""
     n = int(p[P_ORDER])
@@ -90,7 +90,7 @@ def _euler_corrections(f, p, st):
     st[c0 + n] = -p[g + n] * sign(e)
 
 
-@njit(cache=True)
+@compiled
 def _taylor_shift(p, st, last):
     """``z_i <- sum_{j=0}^{min(last, n-i)} Te^j/j! z_{i+j}``, in place (ascending i)."""
     n = int(p[P_ORDER])
@@ -102,7 +102,7 @@ def _taylor_shift(p, st, last):
         st[i] = acc
 
 
-@njit(cache=True)
+@compiled
 def _phi_hat(v, w, n):
     """``w = Phi_hat v``: the Taylor matrix with Te = 1, ``Phi_hat_ij = 1/(j-i)!``."""
     for i in range(n + 1):
@@ -115,7 +115,7 @@ def _phi_hat(v, w, n):
         w[i] = acc
 
 
-@njit(cache=True)
+@compiled
 def _eigenvalue_gain(e, p, st):
     """Scaled Ackermann gain ``l_hat = p_d(Phi_hat) q_hat`` into the CORR block.
 
@@ -157,7 +157,7 @@ def _eigenvalue_gain(e, p, st):
             out[i] = w[i] - two_re * v[i] + rho * rho * out[i]
 
 
-@njit(cache=True)
+@compiled
 def levant_core(t, y, p, st, z):
     """One sample of Levant's differentiator, (1.50)/(1.51), in the chosen discretization.
 
@@ -194,7 +194,7 @@ def levant_core(t, y, p, st, z):
         st[i] += Te * st[c0 + i]
 
 
-@njit(cache=True)
+@compiled
 def levant_reset(y0, p, st):
     """``z = (f(0), 0, ..., 0)``: start on the first sample, at rest."""
     N = int(p[P_ORDER]) + 1

@@ -11,17 +11,17 @@ from __future__ import annotations
 
 from typing import Any
 
-from numba import njit
 from numpy.typing import ArrayLike
 
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.differentiators.base import Estimator
 from slidingmode.errors import ParameterError
 
 CHANNEL = 0  # params[CHANNEL] is the index of the differentiated channel
 
 
-@njit(cache=True)
+@compiled
 def copy_other_channels(y, channel, z, first):
     """Write every channel of ``y`` except ``channel`` into ``z[first:]``, in order."""
     j = first

@@ -21,9 +21,9 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from numba import njit
 
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers.switching_gain import SG_STATE, TWISTING_LIKE, sign_triggered_step
 from slidingmode.differentiators.single_channel import Differentiator, copy_other_channels
 from slidingmode.errors import ParameterError
@@ -40,7 +40,7 @@ U = SG_STATE + 4
 STAGE_STATE = SG_STATE + 5
 
 
-@njit(cache=True)
+@compiled
 def twisting_like_core(t, y, p, st, z):
     """One sample of the TWLD cascade (4.37)-(4.39).
 
@@ -75,7 +75,7 @@ def twisting_like_core(t, y, p, st, z):
         stage[XI2] += Te * u
 
 
-@njit(cache=True)
+@compiled
 def twisting_like_reset(y0, p, st):
     """(4.37): ``xi_1(0) = F(0)``, ``xi_2(0) = 0``; later stages start at rest."""
     for i in range(st.size):

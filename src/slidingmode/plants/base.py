@@ -18,20 +18,20 @@ from collections.abc import Callable
 from typing import Any, ClassVar
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike
 
 from slidingmode.block import Block, as_params
+from slidingmode.compiled import compiled
 
 
-@njit(cache=True)
+@compiled
 def measure_full_state(t, x, p, y):
     """y = x: every state is measured."""
     for i in range(y.size):
         y[i] = x[i]
 
 
-@njit(cache=True)
+@compiled
 def no_projection(t, x, p):
     """The state space has no hard boundary."""
     return

@@ -5,14 +5,13 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
 
-@njit(cache=True)
+@compiled
 def first_order_example_rhs(t, x, w, p, dx):
     """(1.21): x1' = x2, x2' = u + alpha sin(x1)."""
     dx[0] = x[1]
@@ -35,7 +34,7 @@ class FirstOrderExample(Plant):
         super().__init__(params=(alpha,), alpha=alpha)
 
 
-@njit(cache=True)
+@compiled
 def perturbed_double_integrator_rhs(t, x, w, p, dx):
     """(5.1): z1' = z2, z2' = b u + A sin(omega t)."""
     dx[0] = x[1]

@@ -6,10 +6,10 @@ import math
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
 
 from slidingmode import validation
 from slidingmode.block import as_params
+from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
 from slidingmode.plants.base import Plant
 from slidingmode.plants.end_stops import stop_acceleration, stop_projection
@@ -26,20 +26,20 @@ PRESSURE_MAX = 7.0e5
 VELOCITY_MAX = 1.0  # m/s
 
 
-@njit(cache=True)
+@compiled
 def external_force(t, p):
     """F_ext(t) = F sin(2 pi f t + phase): the perturbation actuator of Section 9.3."""
     return p[F_AMPLITUDE] * math.sin(2.0 * math.pi * p[F_FREQUENCY] * t + p[F_PHASE])
 
 
-@njit(cache=True)
+@compiled
 def external_force_rate(t, p):
     """dF_ext/dt, which enters Psi in (9.9) and (9.17)."""
     omega = 2.0 * math.pi * p[F_FREQUENCY]
     return p[F_AMPLITUDE] * omega * math.cos(omega * t + p[F_PHASE])
 
 
-@njit(cache=True)
+@compiled
 def electropneumatic_rhs(t, x, w, p, dx):
     """(9.1)-(9.3) with x = (p_P, p_N, v, y) and a rigid end-of-stroke stop at +-stroke.
 
@@ -63,13 +63,13 @@ def electropneumatic_rhs(t, x, w, p, dx):
     dx[3] = v
 
 
-@njit(cache=True)
+@compiled
 def electropneumatic_stop(t, x, p):
     """End-of-stroke stop: the piston rests on the cap, an outward velocity is absorbed."""
     stop_projection(x, 3, 2, -p[STROKE], p[STROKE])
 
 
-@njit(cache=True)
+@compiled
 def electropneumatic_measure(t, x, p, y):
     """(y, p_P, p_N), the sensors of the bench (Section 9.2), or (y, v, p_P, p_N)."""
     y[0] = x[3]

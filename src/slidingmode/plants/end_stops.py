@@ -10,10 +10,10 @@ used in the plant's ``project_core``).
 
 from __future__ import annotations
 
-from numba import njit
+from slidingmode.compiled import compiled
 
 
-@njit(cache=True)
+@compiled
 def stop_acceleration(q, q_dot, q_ddot, lo, hi):
     """``q''`` with the stop's reaction: 0 when resting on a stop and pushed outwards."""
     if (q >= hi and q_dot >= 0.0 and q_ddot > 0.0) or (q <= lo and q_dot <= 0.0
@@ -22,7 +22,7 @@ def stop_acceleration(q, q_dot, q_ddot, lo, hi):
     return q_ddot
 
 
-@njit(cache=True)
+@compiled
 def stop_projection(x, i_q, i_q_dot, lo, hi):
     """Put ``x[i_q]`` back into ``[lo, hi]``; an outward velocity ``x[i_q_dot]`` becomes 0."""
     if x[i_q] >= hi:

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
 from slidingmode.plants.base import Plant
 from slidingmode.plants.end_stops import stop_acceleration, stop_projection
@@ -23,7 +22,7 @@ C_EPS, C_THETA, C_PSI, GUST_START, GUST_DURATION, GUST_EPS, GUST_THETA, GUST_PSI
 EPS, EPS_DOT, THETA, THETA_DOT, PSI, PSI_DOT = range(6)
 
 
-@njit(cache=True)
+@compiled
 def gust_profile(t, p):
     """Raised-sine pulse sin^2(pi (t - t_g)/T_g) on [t_g, t_g + T_g], 0 elsewhere."""
     s = (t - p[GUST_START]) / p[GUST_DURATION]
@@ -32,13 +31,13 @@ def gust_profile(t, p):
     return math.sin(math.pi * s) ** 2
 
 
-@njit(cache=True)
+@compiled
 def elevation_gravity_torque(p):
     """G = g (M_w L_w - M_h L_a) of (10.6), N m (negative: the body outweighs the counterweight)."""
     return p[GRAVITY] * (p[M_W] * p[L_W] - p[M_H] * p[L_A])
 
 
-@njit(cache=True)
+@compiled
 def helicopter_rhs(t, x, w, p, dx):
     """(10.2) with u1, u2 from the saturated voltages by (10.1), (10.3).
 
@@ -66,7 +65,7 @@ def helicopter_rhs(t, x, w, p, dx):
     dx[PSI_DOT] = (p[L_A] * math.cos(eps) * math.sin(theta) * u1 + F_psi) / p[J_PSI]
 
 
-@njit(cache=True)
+@compiled
 def helicopter_stops(t, x, p):
     """Elevation and pitch stops of Section 10.2; travel turns freely."""
     stop_projection(x, EPS, EPS_DOT, p[EPS_MIN], p[EPS_MAX])

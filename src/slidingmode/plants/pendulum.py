@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
@@ -15,7 +14,7 @@ from slidingmode.registry import register
 MASS, GRAVITY, R_MEAN, R_SIN, R_SIN_OMEGA, R_COS, R_COS_OMEGA = range(7)
 
 
-@njit(cache=True)
+@compiled
 def rod_length(t, p):
     """R(t) = R_0 + a sin(omega_a t) + c cos(omega_c t) and its derivative (Section 5.2.1)."""
     R = p[R_MEAN] + p[R_SIN] * math.sin(p[R_SIN_OMEGA] * t) + p[R_COS] * math.cos(
@@ -25,7 +24,7 @@ def rod_length(t, p):
     return R, R_dot
 
 
-@njit(cache=True)
+@compiled
 def pendulum_rhs(t, x, w, p, dx):
     """(5.6): x1' = x2, x2' = -2 R'/R x2 - g/R sin(x1) + u/(m R^2)."""
     R, R_dot = rod_length(t, p)

@@ -40,10 +40,9 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from slidingmode import validation
 from slidingmode.block import as_params
+from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
 
 RHO_0 = 1.185  # kg/m^3, ANR reference density (ISO 8778: 20 C, 1 bar, 65 % RH)
@@ -54,7 +53,7 @@ LAMINAR_RATIO = 0.999  # ISO 6358-1:2013 limit of the subsonic region
 P_SUPPLY, P_EXHAUST, CONDUCTANCE, CRITICAL_RATIO, W_MAX, LEAKAGE, TEMPERATURE = range(7)
 
 
-@njit(cache=True)
+@compiled
 def iso6358_phi(r, b):
     """Flow function phi(p_d/p_u) of ISO 6358-1:2013 for 0 <= r <= 1 (1 when choked)."""
     if r <= b:
@@ -66,7 +65,7 @@ def iso6358_phi(r, b):
     return (1.0 - r) / (1.0 - LAMINAR_RATIO) * math.sqrt(1.0 - x * x)
 
 
-@njit(cache=True)
+@compiled
 def iso6358_mass_flow(p_up, p_down, C, b, T):
     """Mass flow (kg/s) from ``p_up`` to ``p_down`` through a restriction of conductance C.
 
@@ -77,7 +76,7 @@ def iso6358_mass_flow(p_up, p_down, C, b, T):
     return -C * p_down * RHO_0 * math.sqrt(T_0 / T) * iso6358_phi(p_up / p_down, b)
 
 
-@njit(cache=True)
+@compiled
 def flow_alpha(p, fp, i0):
     """Null-position leakage alpha(p) of (9.3), kg/s (params at ``fp[i0:]``)."""
     C_l = fp[i0 + LEAKAGE] * fp[i0 + CONDUCTANCE]
@@ -87,7 +86,7 @@ def flow_alpha(p, fp, i0):
             - iso6358_mass_flow(p, fp[i0 + P_EXHAUST], C_l, b, T))
 
 
-@njit(cache=True)
+@compiled
 def flow_beta(p, side, fp, i0):
     """Flow gain beta(p, side) of (9.3), kg/(s V): side > 0 opens to supply, else exhaust."""
     C_w = fp[i0 + CONDUCTANCE] / fp[i0 + W_MAX]
@@ -98,14 +97,14 @@ def flow_beta(p, side, fp, i0):
     return iso6358_mass_flow(p, fp[i0 + P_EXHAUST], C_w, b, T)
 
 
-@njit(cache=True)
+@compiled
 def valve_opening(w, fp, i0):
     """The command ``w`` clipped to the spool travel ``[-w_max, w_max]``."""
     w_max = fp[i0 + W_MAX]
     return max(-w_max, min(w_max, w))
 
 
-@njit(cache=True)
+@compiled
 def chamber_mass_flow(p, w, fp, i0):
     """q_m = alpha(p) + beta(p, sign(w)) w (9.3), w clipped to the spool travel."""
     wc = valve_opening(w, fp, i0)

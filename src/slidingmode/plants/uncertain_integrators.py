@@ -5,16 +5,15 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from numba import njit
-
 from slidingmode import validation
+from slidingmode.compiled import compiled
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.numerics import sign
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
 
-@njit(cache=True)
+@compiled
 def uncertain_double_integrator_rhs(t, x, w, p, dx):
     """(7.2): z1' = z2, z2' = a(t) + b(t) u, (7.29) a and b; a scaled by p[6] from t = p[7]."""
     s = math.sin(p[2] * t)
@@ -72,7 +71,7 @@ class UncertainDoubleIntegrator(Plant):
                       b_M=p[3] + abs(p[4]))
 
 
-@njit(cache=True)
+@compiled
 def triple_integrator_rhs(t, x, w, p, dx):
     """(8.53): z1' = z2, z2' = z3, z3' = (b1 sin z1 + b0) u + A sin(omega t)."""
     dx[0] = x[1]
@@ -109,7 +108,7 @@ class TripleIntegrator(Plant):
         return Bounds(a_M=abs(A), b_m=b0 - abs(b1), b_M=b0 + abs(b1))
 
 
-@njit(cache=True)
+@compiled
 def perturbed_integrator_rhs(t, x, w, p, dx):
     """(10.15) with sigma = x: x' = phi(t) + w, phi = A sin(omega t) + c."""
     dx[0] = w[0] + p[0] * math.sin(p[1] * t) + p[2]
