@@ -28,6 +28,7 @@ from typing import Any
 import numba
 from numba.core.registry import CPUDispatcher
 
+from slidingmode import compiled
 from slidingmode.atomic import write_text
 
 
@@ -91,6 +92,8 @@ def source_digest(fns: tuple[Any, ...]) -> str | None:
     if "" in files:
         return None
     h = hashlib.sha256(f"{numba.__version__} {sys.version}".encode())
+    # the options every block is compiled with, which numba's cache does not record
+    h.update(Path(compiled.__file__).read_bytes())
     for f in sorted(files):
         h.update(f.encode())
         h.update(Path(f).read_bytes())

@@ -44,6 +44,7 @@ def test_every_block_function_is_cached_and_compiled_without_reference_counting(
     plain = sorted(name for name, fn in package_dispatchers().items()
                    if name not in RUNTIME_NEEDED
                    and (fn.targetoptions.get("_nrt") is not False
+                        or fn.targetoptions.get("error_model") != "numpy"
                         or type(fn._cache).__name__ != "FunctionCache"))
     assert plain == [], f"use @compiled (slidingmode.compiled) for: {plain}"
 

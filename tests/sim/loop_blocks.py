@@ -6,6 +6,7 @@ from typing import ClassVar
 
 from numba import njit
 
+from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.plants.base import Plant
 
@@ -42,6 +43,22 @@ class SampleTimeInput(Controller):
 
     def __init__(self, *, Te: float) -> None:
         super().__init__(Te=Te, params=(0.0,), state0=(0.0,))
+
+
+@compiled
+def reciprocal_core(t, s, p, st, info, u):
+    """u = 1 / sigma: infinite at sigma = 0 (numpy's error model: no exception)."""
+    u[0] = 1.0 / s[0]
+
+
+class ReciprocalInput(Controller):
+    """u = 1 / sigma, a block that divides by zero when sigma = 0."""
+
+    needs: ClassVar[int] = 1
+    core = staticmethod(reciprocal_core)
+
+    def __init__(self, *, Te: float) -> None:
+        super().__init__(Te=Te, params=(0.0,))
 
 
 @njit(cache=True)

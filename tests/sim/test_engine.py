@@ -15,7 +15,13 @@ from slidingmode.plants.double_integrators import FirstOrderExample, PerturbedDo
 from slidingmode.references import Sines
 from slidingmode.sim import engine
 
-from .loop_blocks import BlowUp, ConstantInput, PlainPythonDoubleIntegrator, SampleTimeInput
+from .loop_blocks import (
+    BlowUp,
+    ConstantInput,
+    PlainPythonDoubleIntegrator,
+    ReciprocalInput,
+    SampleTimeInput,
+)
 
 
 def slope(xs, ys) -> float:
@@ -202,3 +208,14 @@ def test_a_non_finite_state_raises() -> None:
         simulate(BlowUp(), ConstantInput(Te=0.01, c=0.0), Te=0.01, dt=0.001, t_final=5.0,
                  x0=[1.0])
     assert info.value.state == "x" and 0.9 < info.value.time < 1.2
+
+
+def test_a_division_by_zero_in_a_compiled_block_stops_the_run_as_a_divergence() -> None:
+    # @compiled blocks divide with numpy's error model: 1/0 = inf, which the first
+    # integration step carries into the state, where the divergence check stops it
+    with pytest.raises(SimulationDiverged) as info:
+        simulate(PerturbedDoubleIntegrator(A=0.0), ReciprocalInput(Te=0.01), Te=0.01,
+                 dt=0.001, t_final=1.0, x0=[0.0, 0.0])
+    err = info.value
+    assert err.time == pytest.approx(0.001) and not np.isfinite(err.value)
+    assert err.result.u[0, 0] == np.inf and err.result.diverged
