@@ -2,19 +2,21 @@
 
 Single-run rates are CPU seconds of the calling thread (``time.thread_time``;
 the C loop reads its own process CPU clock), the best of several repeats, so
-that other work on the machine does not count against either side. The batch
-is timed on the wall clock, since it is meant to fill every core.
+that other work on the machine does not count against either side; the rounds
+that compare the engine with C alternate the two, pinned to each core in turn.
+The batch is timed on the wall clock, since it is meant to fill every core.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +44,27 @@ def best_cpu(fn: Callable[[], Any], repeats: int) -> float:
         fn()
         best = min(best, time.thread_time() - t0)
     return best
+
+
+def cores() -> list[int]:
+    """The CPUs this process may run on (every CPU where affinity is not supported)."""
+    if hasattr(os, "sched_getaffinity"):
+        return sorted(os.sched_getaffinity(0))
+    return [-1]
+
+
+@contextlib.contextmanager
+def pinned(cpu: int) -> Iterator[None]:
+    """Run this process (and the children it starts) on ``cpu`` only; -1: anywhere."""
+    if cpu < 0 or not hasattr(os, "sched_setaffinity"):
+        yield
+        return
+    before = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {cpu})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, before)
 
 
 def steps_of(kw: dict[str, Any], n_samples: int | None = None) -> int:
@@ -77,8 +100,8 @@ def time_loop(loop: BenchLoop, quick: bool) -> dict[str, Any]:
     methods = out["methods"]
     single = simulate(**kw)
     rounds = 3 if quick else 7
-    seconds = best_cpu(lambda: simulate(**kw), rounds)
-    methods["compiled"] = {"steps_per_s": steps_of(kw) / seconds, "seconds": seconds}
+    engine_s = best_cpu(lambda: simulate(**kw), rounds)
+    methods["compiled"] = {"steps_per_s": steps_of(kw) / engine_s, "seconds": engine_s}
     # the fixed cost of one call: a one-sample run
     one = kw | {"t_final": kw["Te"]}
     out["call_overhead_ms"] = 1e3 * best_cpu(lambda: simulate(**one), 20)
@@ -117,11 +140,16 @@ def time_loop(loop: BenchLoop, quick: bool) -> dict[str, Any]:
         c_args = (loop.c_program, sample_count(kw["Te"], kw["t_final"]),
                   substeps(kw["Te"], kw["dt"]), kw["Te"], kw["dt"], loop.c_args(kw), n_states)
         run = c_loops.run(*c_args, repeats=3)
+        # each round times both on each core in turn (the C child inherits the
+        # pinning): on a shared host one core can run 1.6x slower than the other
+        # for seconds, which would otherwise count against whichever ran there
         for _ in range(rounds):
-            again = c_loops.run(*c_args, repeats=3)
-            run = again if again.seconds < run.seconds else run
-            seconds = min(seconds, best_cpu(lambda: simulate(**kw), 1))
-        methods["compiled"] = {"steps_per_s": steps_of(kw) / seconds, "seconds": seconds}
+            for cpu in cores():
+                with pinned(cpu):
+                    again = c_loops.run(*c_args, repeats=3)
+                    run = again if again.seconds < run.seconds else run
+                    engine_s = min(engine_s, best_cpu(lambda: simulate(**kw), 1))
+        methods["compiled"] = {"steps_per_s": steps_of(kw) / engine_s, "seconds": engine_s}
         methods["c"] = {"steps_per_s": steps_of(kw) / run.seconds, "seconds": run.seconds,
                         "compiler": f"{c_loops.compiler()} {' '.join(c_loops.FLAGS)}",
                         "max_abs_diff_x_final": float(np.max(np.abs(
