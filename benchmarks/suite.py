@@ -91,82 +91,88 @@ def slow_samples(rate_guess: float, kw: dict[str, Any], budget: float) -> int:
     return max(5, min(sample_count(kw["Te"], kw["t_final"]), int(budget / per_sample)))
 
 
-def time_loop(loop: BenchLoop, quick: bool) -> dict[str, Any]:
-    """Every method on one loop; rates in integration steps of ``dt`` per CPU second."""
-    kw = loop.build()
-    n_states = kw["plant"].n_states
-    out: dict[str, Any] = {"title": loop.title, "Te": kw["Te"], "dt": kw["dt"],
-                           "t_final": kw["t_final"], "steps": steps_of(kw), "methods": {}}
-    methods = out["methods"]
-    single = simulate(**kw)
-    rounds = 3 if quick else 7
-    engine_s = best_cpu(lambda: simulate(**kw), rounds)
-    methods["compiled"] = {"steps_per_s": steps_of(kw) / engine_s, "seconds": engine_s}
-    # the fixed cost of one call: a one-sample run
-    one = kw | {"t_final": kw["Te"]}
-    out["call_overhead_ms"] = 1e3 * best_cpu(lambda: simulate(**one), 20)
-
-    n_py = slow_samples(2e5, kw, BUDGET["python"] / (4 if quick else 1))
-    short = kw | {"t_final": n_py * kw["Te"]}
+def time_python(kw: dict[str, Any], quick: bool) -> dict[str, Any]:
+    """The pure-Python path on the first samples, and whether it equals the compiled run."""
+    n = slow_samples(2e5, kw, BUDGET["python"] / (4 if quick else 1))
+    short = kw | {"t_final": n * kw["Te"]}
     py = simulate(**short, path="python")
     seconds = best_cpu(lambda: simulate(**short, path="python"), 1)
     fast = simulate(**short)
-    methods["python"] = {"steps_per_s": steps_of(kw, n_py) / seconds, "seconds": seconds,
-                         "samples": n_py, "bit_identical": bool(np.array_equal(py.x, fast.x))}
+    return {"steps_per_s": steps_of(kw, n) / seconds, "seconds": seconds, "samples": n,
+            "bit_identical": bool(np.array_equal(py.x, fast.x))}
 
-    for name, make, guess in (("scipy", baselines.scipy_integrator, 2e4),
-                              ("control", baselines.control_integrator, 3e3)):
-        try:
-            integrate = make(kw)
-        except ImportError as exc:
-            methods[name] = {"unavailable": f"not installed ({exc.name}); "
-                                            "pip install 'slidingmode[bench]'"}
-            continue
-        n = slow_samples(guess, kw, BUDGET[name] / (4 if quick else 1))
-        t0 = time.thread_time()
-        x_end = baselines.per_sample(kw, n, integrate)
-        seconds = time.thread_time() - t0
-        reference = simulate(**(kw | {"t_final": n * kw["Te"]})).x_final
-        methods[name] = {"steps_per_s": steps_of(kw, n) / seconds, "seconds": seconds,
-                         "samples": n,
-                         "max_abs_diff_x_final": float(np.max(np.abs(x_end - reference)))}
 
+def time_baseline(kw: dict[str, Any], name: str, quick: bool) -> dict[str, Any]:
+    """scipy or python-control once per sample on the first samples."""
+    make, guess = {"scipy": (baselines.scipy_integrator, 2e4),
+                   "control": (baselines.control_integrator, 3e3)}[name]
+    try:
+        integrate = make(kw)
+    except ImportError as exc:
+        return {"unavailable": f"not installed ({exc.name}); pip install 'slidingmode[bench]'"}
+    n = slow_samples(guess, kw, BUDGET[name] / (4 if quick else 1))
+    t0 = time.thread_time()
+    x_end = baselines.per_sample(kw, n, integrate)
+    seconds = time.thread_time() - t0
+    reference = simulate(**(kw | {"t_final": n * kw["Te"]})).x_final
+    return {"steps_per_s": steps_of(kw, n) / seconds, "seconds": seconds, "samples": n,
+            "max_abs_diff_x_final": float(np.max(np.abs(x_end - reference)))}
+
+
+def time_engine_and_c(loop: BenchLoop, kw: dict[str, Any],
+                      rounds: int) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The compiled engine and the plain C loop, in alternating rounds.
+
+    Each round times both on each core in turn (the C child inherits the
+    pinning): on a shared host one core can run 1.6x slower than the other for
+    seconds, which would otherwise count against whichever ran there.
+    """
+    single = simulate(**kw)
+    engine_s = best_cpu(lambda: simulate(**kw), rounds)
     if loop.c_program is None or loop.c_args is None:
-        methods["c"] = {"unavailable": "no C version of this loop is written yet"}
+        c: dict[str, Any] = {"unavailable": "no C version of this loop is written yet"}
     elif c_loops.compiler() is None:
-        methods["c"] = {"unavailable": "no C compiler found (set CC or install cc)"}
+        c = {"unavailable": "no C compiler found (set CC or install cc)"}
     else:
-        # rounds of C and of the engine alternate, so that both see the same machine
         c_args = (loop.c_program, sample_count(kw["Te"], kw["t_final"]),
-                  substeps(kw["Te"], kw["dt"]), kw["Te"], kw["dt"], loop.c_args(kw), n_states)
+                  substeps(kw["Te"], kw["dt"]), kw["Te"], kw["dt"], loop.c_args(kw),
+                  kw["plant"].n_states)
         run = c_loops.run(*c_args, repeats=3)
-        # each round times both on each core in turn (the C child inherits the
-        # pinning): on a shared host one core can run 1.6x slower than the other
-        # for seconds, which would otherwise count against whichever ran there
         for _ in range(rounds):
             for cpu in cores():
                 with pinned(cpu):
                     again = c_loops.run(*c_args, repeats=3)
                     run = again if again.seconds < run.seconds else run
                     engine_s = min(engine_s, best_cpu(lambda: simulate(**kw), 1))
-        methods["compiled"] = {"steps_per_s": steps_of(kw) / engine_s, "seconds": engine_s}
-        methods["c"] = {"steps_per_s": steps_of(kw) / run.seconds, "seconds": run.seconds,
-                        "compiler": f"{c_loops.compiler()} {' '.join(c_loops.FLAGS)}",
-                        "max_abs_diff_x_final": float(np.max(np.abs(
-                            np.array(run.x_final) - single.x_final)))}
-    rate = methods["compiled"]["steps_per_s"]
-    out["ratios"] = {f"vs_{name}": rate / m["steps_per_s"]
-                     for name, m in methods.items() if name != "compiled" and "steps_per_s" in m}
+        c = {"steps_per_s": steps_of(kw) / run.seconds, "seconds": run.seconds,
+             "compiler": f"{c_loops.compiler()} {' '.join(c_loops.FLAGS)}",
+             "max_abs_diff_x_final": float(np.max(np.abs(np.array(run.x_final)
+                                                         - single.x_final)))}
+    return {"steps_per_s": steps_of(kw) / engine_s, "seconds": engine_s}, c
+
+
+def time_loop(loop: BenchLoop, quick: bool) -> dict[str, Any]:
+    """Every method on one loop; rates in integration steps of ``dt`` per CPU second."""
+    kw = loop.build()
+    engine, c = time_engine_and_c(loop, kw, 3 if quick else 7)
+    methods = {"compiled": engine, "python": time_python(kw, quick),
+               "scipy": time_baseline(kw, "scipy", quick),
+               "control": time_baseline(kw, "control", quick), "c": c}
+    one = kw | {"t_final": kw["Te"]}  # the fixed cost of one call: a one-sample run
     with tempfile.TemporaryDirectory(prefix="slidingmode-bench-cache-") as cache:
         cold = probe("first-step", loop.key, cache)
         warm = probe("first-step", loop.key, cache)
         memory = probe("memory", loop.key, cache)
-    out["compile"] = {"first_s": cold["first_step_s"], "cached_s": warm["first_step_s"],
-                      "import_s": warm["import_s"], "new_process_to_first_step_s":
-                      warm["process_s"]}
-    out["peak_mb"] = memory["peak_mb"]
-    out["import_peak_mb"] = memory["import_peak_mb"]
-    return out
+    return {"title": loop.title, "Te": kw["Te"], "dt": kw["dt"], "t_final": kw["t_final"],
+            "steps": steps_of(kw), "methods": methods,
+            "ratios": {f"vs_{name}": engine["steps_per_s"] / m["steps_per_s"]
+                       for name, m in methods.items()
+                       if name != "compiled" and "steps_per_s" in m},
+            "call_overhead_ms": 1e3 * best_cpu(lambda: simulate(**one), 20),
+            "compile": {"first_s": cold["first_step_s"], "cached_s": warm["first_step_s"],
+                        "import_s": warm["import_s"],
+                        "new_process_to_first_step_s": warm["process_s"]},
+            "peak_mb": memory["peak_mb"], "import_peak_mb": memory["import_peak_mb"]}
 
 
 def batch_scaling(n_runs: int, quick: bool) -> dict[str, Any]:
