@@ -113,3 +113,34 @@ def test_bad_batch_arguments_are_named(kwargs, match) -> None:
     controllers = [Twisting(Te=0.01, K_m=k, gamma=5.0) for k in GAINS]
     with pytest.raises(ParameterError, match=match):
         simulate_batch(PerturbedDoubleIntegrator(), controllers, **args)
+
+
+def failing_plant(fail_at: int, calls: list):
+    """A plain-Python double integrator whose ``fail_at``-th evaluation raises."""
+    from slidingmode.plants.base import Plant
+
+    def failing_rhs(t, x, w, p, dx):
+        calls.append(t)
+        if len(calls) == fail_at:
+            raise RuntimeError("plant failed")
+        dx[0] = x[1]
+        dx[1] = w[0]
+
+    class Failing(Plant):
+        state_names = ("z1", "z2")
+        rhs_core = staticmethod(failing_rhs)
+
+        def __init__(self) -> None:
+            super().__init__(params=(0.0,))
+
+    return Failing()
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_an_error_inside_a_run_reaches_the_caller_and_no_run_starts_after_it(workers) -> None:
+    calls: list = []
+    with pytest.raises(RuntimeError, match="plant failed"):
+        simulate_batch(failing_plant(40, calls), Twisting(Te=0.01, K_m=15.0, gamma=5.0),
+                       x0=np.ones((20, 2)), workers=workers, Te=0.01, dt=0.01, t_final=1.0)
+    if workers == 1:  # 400 evaluations a run: the first run fails, no other starts
+        assert len(calls) == 40

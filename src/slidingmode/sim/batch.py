@@ -1,8 +1,9 @@
 """simulate_batch(): many independent closed loops, in parallel, metrics computed while streaming.
 
 Each run is the loop of :func:`slidingmode.sim.simulate` with its own blocks,
-initial state and noise seed. Runs go to a pool of threads; the compiled loop
-releases the GIL, so the threads run on every core at once. No trajectory is
+initial state and noise seed. Runs go to threads (one per core by default)
+that each take the next run until none is left; the compiled loop releases the
+GIL, so the threads run on every core at once. No trajectory is
 kept unless asked for: the kernel accumulates the window statistics sample by
 sample, so a run needs memory for its signals only.
 """
@@ -10,10 +11,12 @@ sample, so a run needs memory for its signals only.
 from __future__ import annotations
 
 import copy
+import itertools
 import math
 import os
+import queue
+import threading
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -263,13 +266,36 @@ def simulate_batch(
 
     rows: list[dict | None] = [None] * n_runs
     trajectories: list[SimResult | None] = [None] * n_runs
-    with ThreadPoolExecutor(max_workers=min(workers, n_runs)) as pool:
-        futures = {pool.submit(one, i): i for i in range(n_runs)}
-        for done, future in enumerate(as_completed(futures), start=1):
-            i = futures[future]
-            rows[i], trajectories[i] = future.result()
+    # each thread takes the next run until none is left (next() on a count is atomic
+    # under the GIL): a future per run would cost more GIL time than a short run
+    next_run = itertools.count()
+    halt = threading.Event()
+    finished: queue.SimpleQueue[int | BaseException] = queue.SimpleQueue()
+
+    def work() -> None:
+        while not halt.is_set() and (i := next(next_run)) < n_runs:
+            try:
+                rows[i], trajectories[i] = one(i)
+            except BaseException as exc:  # handed to the calling thread, which raises it
+                halt.set()
+                finished.put(exc)
+                return
+            finished.put(i)
+
+    threads = [threading.Thread(target=work, daemon=True) for _ in range(min(workers, n_runs))]
+    for thread in threads:
+        thread.start()
+    try:
+        for done in range(1, n_runs + 1):
+            item = finished.get()
+            if isinstance(item, BaseException):
+                raise item
             if progress is not None:
                 progress(done, n_runs)
+    finally:
+        halt.set()  # on an error or an interrupt, the threads end after their current run
+        for thread in threads:
+            thread.join()
     import pandas as pd
 
     metrics = pd.DataFrame(rows)
