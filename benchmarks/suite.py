@@ -257,6 +257,11 @@ def format_report(report: dict[str, Any]) -> str:
             rtext = "" if ratio is None else f"{ratio:.3g}x"
             goal = {"c": t["vs_c"], "python": t["vs_python"], "control": t["vs_control"]}
             note = f"  {mark(ratio, goal[name])}" if ratio is not None and name in goal else ""
+            c_rate = lp["methods"].get("c", {}).get("steps_per_s")
+            if name in ("scipy", "control") and c_rate is not None:
+                # what the same loop in C reaches against this baseline: the ceiling of
+                # the ratio for any implementation as fast as C
+                note += f"; plain C is {c_rate / m['steps_per_s']:.3g}x"
             lines.append(f"    {labels[name]:<34}{_fmt(m['steps_per_s']):>12}{rtext:>14}{note}")
         c = lp["compile"]
         lines.append(f"    one simulate() call costs {lp['call_overhead_ms']:.2f} ms besides the "
