@@ -31,6 +31,9 @@ from numba.core.registry import CPUDispatcher
 from slidingmode import compiled
 from slidingmode.atomic import write_text
 
+#: the start of every generated module's name (each composition adds its own word)
+PREFIX = "_slidingmode_"
+
 
 def cache_dir() -> Path:
     """Where the generated modules live.
@@ -45,6 +48,28 @@ def cache_dir() -> Path:
         return Path(os.environ["NUMBA_CACHE_DIR"]) / "slidingmode-loops"
     base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
     return Path(base) / "slidingmode" / "loops"
+
+
+def cache_files() -> list[Path]:
+    """Every file of the generated modules in :func:`cache_dir`: the modules and
+    numba's compiled cache of them (its ``__pycache__`` beside them)."""
+    folder = cache_dir()
+    files = [*folder.glob(f"{PREFIX}*.py"), *(folder / "__pycache__").glob(f"{PREFIX}*")]
+    return sorted(f for f in files if f.is_file())
+
+
+def clear_cache() -> tuple[int, int]:
+    """Delete every generated module and its compiled cache; returns (files, bytes).
+
+    Safe while other processes run: a module already imported stays in their
+    memory, and the next process writes and compiles it again.
+    """
+    files = cache_files()
+    size = 0
+    for f in files:
+        size += f.stat().st_size
+        f.unlink(missing_ok=True)
+    return len(files), size
 
 
 def import_path(fn: Callable[..., Any]) -> tuple[str, str] | None:

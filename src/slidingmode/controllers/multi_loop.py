@@ -66,7 +66,7 @@ def _core_module(cores: tuple[Callable[..., None], ...]) -> Callable[..., None]:
 
     # the layout of the generated text is this file's: it joins the key
     key = repr(imports) + hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-    module = codegen.generated_module("_slidingmode_multiloop", key, cores, source)
+    module = codegen.generated_module(f"{codegen.PREFIX}multiloop", key, cores, source)
     if module is None:
         raise ParameterError(f"cannot write the generated multi-loop module in "
                              f"{codegen.cache_dir()}")

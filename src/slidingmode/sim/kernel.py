@@ -265,7 +265,7 @@ def _entry_source(imports: Sequence[tuple[str, str]], sizes: Mapping[str, int]) 
 def _entry(blocks: tuple[Any, ...], imports: tuple[tuple[str, str], ...],
            sizes: tuple[tuple[str, int], ...]) -> Callable[..., Any] | None:
     module = codegen.generated_module(
-        "_slidingmode_loop", repr((imports, sizes)), (run_samples, *blocks),
+        f"{codegen.PREFIX}loop", repr((imports, sizes)), (run_samples, *blocks),
         lambda: _entry_source(imports, dict(sizes)))
     return None if module is None else module.run
 
