@@ -114,9 +114,10 @@ def test_uncertain_plant_gives_b_near_one_as_9_14():
 
 
 def test_sliding_variable_9_7_and_its_derivative():
-    names = ("y", "y_d1", "y_d2", "p_P", "p_N")
+    # a differentiator's layout: estimates of y, y', y'', then the measurements
+    names = ("y_d0", "y_d1", "y_d2", "y", "p_P", "p_N")
     r = REFERENCE(1.0)
-    z = np.array([0.03, 0.2, 1.5, 4e5, 3e5])
+    z = np.array([0.0301, 0.2, 1.5, 0.03, 4e5, 3e5])
     for acceleration in ("estimate", "model"):
         scheme = ElectropneumaticRD2(lam=40.0, acceleration=acceleration)
         scheme.bind(names, 2, 1, ("w",))

@@ -27,7 +27,7 @@ def test_pendulum_twisting_with_first_order_levant_velocity(discretization: str)
                    t_final=T_FINAL, x0=(0.0, 0.0), estimator=estimator,
                    scheme=PendulumScheme(), reference=pendulum_reference(),
                    noise=Noise("uniform", amplitude=[1e-5, 0.0]), seed=5, decimate=10)
-    assert res.names["z"] == ("x1", "x1_d1", "x2")
+    assert res.names["z"] == ("x1_d0", "x1_d1", "x1", "x2")
     tail = res.t >= T_FINAL - 1.0
     sigma = res.x[:, 0] - res.r[:, 0]
     assert abs(sigma[0]) == pytest.approx(0.5)
@@ -47,7 +47,7 @@ def test_pendulum_twisting_with_first_order_levant_velocity(discretization: str)
     assert 100.0 < np.abs(res.u[tail]).mean() < 500.0
     # the estimate follows the (chattering) velocity to within its own amplitude
     assert np.abs(res.z[tail, 1] - res.x[tail, 1]).mean() < np.abs(sigma_dot[tail]).max()
-    np.testing.assert_array_equal(res.z[:, 2], res.y[:, 1])  # x2 passed through unread
+    np.testing.assert_array_equal(res.z[:, 2:], res.y)  # x1 and x2 passed through; x2 unread
 
 
 def test_too_small_L_loses_the_pendulum() -> None:

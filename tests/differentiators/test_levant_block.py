@@ -41,18 +41,21 @@ def test_bad_parameters_name_themselves() -> None:
 
 def test_scalar_design_api() -> None:
     d = Levant(Te=0.01, L=1.0, order=2)
-    assert d.output_names == ("y", "y_d1", "y_d2")
+    assert d.output_names == ("y_d0", "y_d1", "y_d2", "y")
     d.reset(0.0)
     z = d.step(0.0, 0.0)
-    assert z.shape == (3,) and np.all(z == 0.0)
+    assert z.shape == (4,) and np.all(z == 0.0)
 
 
-def test_bind_names_and_other_channels_pass_through() -> None:
+def test_bind_names_and_every_measured_channel_passes_through() -> None:
+    # the estimates of x2 and its derivative, then every measurement, x2 itself included
     d = Levant(Te=0.01, L=1.0, order=1, channel=1)
-    assert d.bind(("x1", "x2", "x3")) == ("x2", "x2_d1", "x1", "x3")
+    assert d.bind(("x1", "x2", "x3")) == ("x2_d0", "x2_d1", "x1", "x2", "x3")
     d.reset([5.0, 2.0, 7.0])
     z = d.step(0.0, [5.0, 2.0, 7.0])
-    np.testing.assert_array_equal(z, [2.0, 0.0, 5.0, 7.0])
+    np.testing.assert_array_equal(z, [2.0, 0.0, 5.0, 2.0, 7.0])
+    z = d.step(0.01, [5.5, 2.5, 7.5])
+    assert z[0] != 2.5 and list(z[2:]) == [5.5, 2.5, 7.5]  # estimate and measurement differ
     with pytest.raises(ParameterError, match=r"channel=1 must be < 1"):
         d.bind(("x1",))
 
@@ -65,7 +68,7 @@ def test_step_and_reset_reproduce(discretization: str) -> None:
 
     def run() -> np.ndarray:
         d.reset(f[0])
-        return np.array([d.step(tk, fk) for tk, fk in zip(t, f, strict=True)])
+        return np.array([d.step(tk, fk)[:4] for tk, fk in zip(t, f, strict=True)])
 
     first = run()
     np.testing.assert_array_equal(first, run())
@@ -117,7 +120,7 @@ def test_exact_zero_error_keeps_an_exact_state() -> None:
     d = Levant(Te=Te, L=1.0, order=1, discretization="eigenvalue")
     d.reset(0.0)
     d.state[1] = 2.0  # already on the ramp f = 2 t
-    z = np.array([d.step(k * Te, k * Te * 2.0) for k in range(6)])
+    z = np.array([d.step(k * Te, k * Te * 2.0)[:2] for k in range(6)])
     np.testing.assert_allclose(z, np.column_stack([2.0 * Te * np.arange(6), np.full(6, 2.0)]),
                                atol=1e-12)
 

@@ -103,7 +103,7 @@ def test_order_beyond_the_sets_with_explicit_gains() -> None:
     gains = [*GAIN_SETS["levant2018"], 40.0]
     assert len(gains) == n + 1
     d = Levant(Te=Te, L=L, order=n, gains=gains, discretization="taylor")
-    assert d.output_names == ("y", *(f"y_d{i}" for i in range(1, n + 1)))
+    assert d.output_names == (*(f"y_d{i}" for i in range(n + 1)), "y")
     kappa = [gains[n]]
     for i in range(1, n + 1):
         kappa.append(gains[n - i] * kappa[-1] ** ((n - i) / (n - i + 1)))
@@ -113,7 +113,7 @@ def test_order_beyond_the_sets_with_explicit_gains() -> None:
     f = z[0] - 0.37  # e = 0.37 > 0
     d.reset(0.0)
     d.state[: n + 1] = z
-    np.testing.assert_array_equal(d.step(0.0, f), z)  # the a-priori estimate
+    np.testing.assert_array_equal(d.step(0.0, f), [*z, f])  # a-priori estimate, then f
     e = z[0] - f
     expected = np.empty(n + 1)
     for i in range(n + 1):

@@ -19,7 +19,9 @@ def test_equals_stepping_the_block_and_is_causal() -> None:
     z = differentiate(f, Te, "levant", order=2, L=30.0)
     d = Levant(Te=Te, L=30.0, order=2)
     d.reset(f[0])
-    np.testing.assert_array_equal(z, [d.step(tk, fk) for tk, fk in zip(t, f, strict=True)])
+    stepped = [d.step(tk, fk) for tk, fk in zip(t, f, strict=True)]
+    np.testing.assert_array_equal(z, [zk[:3] for zk in stepped])  # the estimates
+    np.testing.assert_array_equal([zk[3] for zk in stepped], f)  # then the signal itself
     g = f.copy()
     g[300:] += 1.0  # changing the future leaves the past estimates unchanged
     np.testing.assert_array_equal(differentiate(g, Te, "levant", order=2, L=30.0)[:301],

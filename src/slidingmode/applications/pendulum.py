@@ -59,8 +59,8 @@ class PendulumScheme(LinearScheme):
 
     The controller drives the torque directly (w = u): sigma'' = a + b u with a
     and b of (5.9). The reference x_c is :func:`pendulum_reference`; the
-    estimates must start with the angle ``x1`` and, when the controller reads
-    sigma', its velocity estimate.
+    estimates must start with the angle ``x1`` (measured, or a differentiator's
+    ``x1_d0``) and, when the controller reads sigma', its velocity estimate.
     """
 
     def __init__(self) -> None:
@@ -68,9 +68,11 @@ class PendulumScheme(LinearScheme):
 
     def bind(self, estimates: tuple[str, ...], needs: int, n_controls: int,
              plant_inputs: tuple[str, ...]) -> tuple[str, ...]:
-        if not estimates or estimates[0] != "x1":
-            raise ParameterError(f"the pendulum scheme needs the angle x1 as the first "
-                                 f"estimate; got {', '.join(estimates) or 'none'}")
+        # x1 itself, or a differentiator's estimate of it (x1_d0, followed by x1_d1)
+        if not estimates or estimates[0] not in ("x1", "x1_d0"):
+            raise ParameterError(f"the pendulum scheme needs the angle x1 (or its estimate "
+                                 f"x1_d0) as the first estimate; got "
+                                 f"{', '.join(estimates) or 'none'}")
         if needs > 2:
             raise ParameterError(f"sigma = x1 - x_c has relative degree 2; the controller "
                                  f"asks for {needs} sliding variables")

@@ -13,7 +13,7 @@ import math
 
 from slidingmode import validation
 from slidingmode.compiled import compiled
-from slidingmode.differentiators.single_channel import Differentiator, copy_other_channels
+from slidingmode.differentiators.single_channel import Differentiator, copy_measurements
 from slidingmode.registry import register
 
 P_ORDER, P_TE = 1, 2
@@ -37,7 +37,7 @@ def euler_core(t, y, p, st, z):
             current = (current - previous) / Te
     for i in range(n + 1):
         z[i] = st[i]
-    copy_other_channels(y, channel, z, n + 1)
+    copy_measurements(y, z, n + 1)
 
 
 @compiled

@@ -42,7 +42,7 @@ import numpy as np
 from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.differentiators import levant_gains
-from slidingmode.differentiators.single_channel import Differentiator, copy_other_channels
+from slidingmode.differentiators.single_channel import Differentiator, copy_measurements
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign, spow
 from slidingmode.registry import register
@@ -172,7 +172,7 @@ def levant_core(t, y, p, st, z):
     Te = p[P_TE]
     for i in range(N):
         z[i] = st[i]
-    copy_other_channels(y, channel, z, N)
+    copy_measurements(y, z, N)
     f = y[channel]
     method = int(p[P_METHOD])
     if not math.isfinite(f):

@@ -83,5 +83,5 @@ def differentiate(y: ArrayLike, Te: float, method: str = "levant", *,
     else:
         run_differentiator.py_func(getattr(core, "py_func", core), block.params,
                                    block.state, samples, Te, out)
-    return out
+    return out[:, : block.order + 1]  # the estimates; the signal itself follows them in z
 

@@ -1,10 +1,13 @@
 """Differentiators of one measured channel: the shared naming and channel handling.
 
 A differentiator of order ``n`` reads channel ``c`` of the measurement vector
-``y`` and writes ``z = (y_c, y_c', ..., y_c^(n), other channels)``: the estimates
-of the signal and its ``n`` derivatives, followed by the other measured
-channels unchanged, so that a scheme can still use them. Every core of this
-package keeps the channel index in ``params[0]``.
+``y`` and writes ``z = (z_0, z_1, ..., z_n, y)``: the estimates of the signal
+and of its ``n`` derivatives, named ``<name>_d0 ... <name>_dn`` after the
+measured channel, followed by every measured channel unchanged, the
+differentiated one included, so that a scheme reads the measurement itself
+where it needs the signal (a sensor's position, say) and the estimates for its
+derivatives. Every core of this package keeps the channel index in
+``params[0]``.
 """
 
 from __future__ import annotations
@@ -22,13 +25,11 @@ CHANNEL = 0  # params[CHANNEL] is the index of the differentiated channel
 
 
 @compiled
-def copy_other_channels(y, channel, z, first):
-    """Write every channel of ``y`` except ``channel`` into ``z[first:]``, in order."""
-    j = first
+def copy_measurements(y, z, first):
+    """Write every channel of ``y`` into ``z[first:]``, in order."""
     for c in range(y.size):
-        if c != channel and j < z.size:
-            z[j] = y[c]
-            j += 1
+        if first + c < z.size:
+            z[first + c] = y[c]
 
 
 class Differentiator(Estimator):
@@ -61,13 +62,13 @@ class Differentiator(Estimator):
         return validation.integer("channel", channel, minimum=0)
 
     def bind(self, measured: tuple[str, ...]) -> tuple[str, ...]:
-        """Names ``(y, y_d1, ..., y_dn, other channels)`` for the measured names ``measured``."""
+        """Names ``(y_d0, y_d1, ..., y_dn, *measured)`` for the measured names ``measured``
+        (``y`` the differentiated channel's name)."""
         if self.channel >= len(measured):
             raise ParameterError(
                 f"channel={self.channel} must be < {len(measured)}, the number of measured "
                 f"channels ({', '.join(measured)})")
         name = measured[self.channel]
-        derivatives = tuple(f"{name}_d{i}" for i in range(1, self.order + 1))
-        others = tuple(m for c, m in enumerate(measured) if c != self.channel)
-        self.output_names = (name, *derivatives, *others)
+        estimates = tuple(f"{name}_d{i}" for i in range(self.order + 1))
+        self.output_names = (*estimates, *measured)
         return self.output_names

@@ -25,7 +25,7 @@ import numpy as np
 from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.switching_gain import SG_STATE, TWISTING_LIKE, sign_triggered_step
-from slidingmode.differentiators.single_channel import Differentiator, copy_other_channels
+from slidingmode.differentiators.single_channel import Differentiator, copy_measurements
 from slidingmode.errors import ParameterError
 from slidingmode.registry import register
 
@@ -54,7 +54,7 @@ def twisting_like_core(t, y, p, st, z):
     z[0] = st[XI1]
     for s in range(stages):
         z[s + 1] = st[s * STAGE_STATE + XI2]
-    copy_other_channels(y, channel, z, stages + 1)
+    copy_measurements(y, z, stages + 1)
     measured = y[channel]
     for s in range(stages):
         o = s * STAGE_STATE
