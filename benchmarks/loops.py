@@ -64,13 +64,13 @@ def twisting_c_args(kw: dict[str, Any]) -> list[float]:
 def twisting_like_pendulum() -> dict[str, Any]:
     """(b) Table 5.3's pendulum (5.6) under TWLC, sigma from a first-order Levant
     differentiator of x1; Te = 1e-4, dt = 1e-5, 10 s."""
-    from slidingmode.applications.pendulum import INITIAL_STATE, pendulum_reference
+    from slidingmode.schemes.pendulum import INITIAL_STATE, pendulum_reference
 
     Te = 1e-4
     return {"plant": make("plant", "pendulum"),
             "controller": make("controller", "twisting-like", Te=Te, K_m=100.0, gamma=5.0,
                                a_M=13.898, b_m=0.950, b_M=1.0541),
-            "estimator": make("differentiator", "levant", Te=Te, L=550.0, order=1),
+            "estimator": make("estimator", "levant", Te=Te, L=550.0, order=1),
             "scheme": make("scheme", "pendulum"), "reference": pendulum_reference(),
             "Te": Te, "dt": 1e-5, "t_final": 10.0, "x0": list(INITIAL_STATE)}
 
@@ -91,7 +91,7 @@ def block_vectors_c_args(kw: dict[str, Any]) -> list[float]:
 def adaptive_3smc_electropneumatic() -> dict[str, Any]:
     """(c) Table 9.6's adaptive 3SMC on the electropneumatic actuator (9.1)-(9.3),
     RD3 scheme, benchmark reference (9.5); Te = 1e-3, dt = 1e-4, 50 s."""
-    from slidingmode.applications.electropneumatic_benchmark import INITIAL_STATE
+    from slidingmode.schemes.electropneumatic_benchmark import INITIAL_STATE
 
     Te = 1e-3
     return {"plant": make("plant", "electropneumatic", outputs="full-state"),

@@ -16,8 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import slidingmode as sm
-from slidingmode.applications.base import LinearScheme
 from slidingmode.registry import get
+from slidingmode.schemes.base import LinearScheme
 
 OUT = Path(__file__).parent / "figures"
 TES = (0.02, 0.01, 0.005, 0.0025)

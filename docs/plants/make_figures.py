@@ -17,11 +17,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import slidingmode as sm
-from slidingmode.applications import electropneumatic_benchmark as bench
-from slidingmode.applications import helicopter, pendulum
 from slidingmode.plants.helicopter import Helicopter3DOF
 from slidingmode.plants.pendulum import Pendulum
 from slidingmode.registry import get
+from slidingmode.schemes import electropneumatic_benchmark as bench
+from slidingmode.schemes import helicopter, pendulum
 
 OUT = Path(__file__).parent / "figures"
 PNEUMATIC = {"twisting": "9_6", "2smofc": "9_7", "twisting-like": "9_8",

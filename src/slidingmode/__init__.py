@@ -5,12 +5,12 @@ discrete-time interface, and a compiled sampled-data simulator.
 """
 
 from slidingmode import (
-    applications,
     controllers,
     differentiators,
     plants,
     references,
     registry,
+    schemes,
 )
 from slidingmode._version import __version__
 from slidingmode.errors import (
@@ -29,11 +29,11 @@ __all__ = [
     "SimulationDiverged",
     "TheoremConditionWarning",
     "__version__",
-    "applications",
     "controllers",
     "differentiators",
     "plants",
     "references",
     "registry",
+    "schemes",
     "simulate",
 ]

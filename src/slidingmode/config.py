@@ -48,13 +48,13 @@ from pydantic import (
 )
 
 from slidingmode import registry
-from slidingmode.applications.base import Scheme
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.differentiators.base import Estimator
 from slidingmode.errors import ConfigError, ParameterError, UnknownBlockError
 from slidingmode.plants.base import Plant
 from slidingmode.references import Reference
+from slidingmode.schemes.base import Scheme
 from slidingmode.sim.engine import Progress, simulate
 from slidingmode.sim.noise import Noise
 from slidingmode.sim.result import SimResult
@@ -219,7 +219,7 @@ class Run:
         return simulate(
             self.plant, self.controller, Te=cfg.Te, dt=cfg.dt, t_final=cfg.t_final, x0=cfg.x0,
             estimator=self.estimator, scheme=self.scheme, reference=self.reference,
-            noise=self.noise, seed=cfg.seed, method=cfg.method, bounds=cfg.limits,
+            noise=self.noise, seed=cfg.seed, method=cfg.method, limits=cfg.limits,
             decimate=cfg.decimate, record_steps=cfg.record_steps, progress=progress,
             config=cfg.model_dump(mode="json"))
 
@@ -234,7 +234,7 @@ def build(cfg: RunConfig) -> Run:
         config=cfg,
         plant=build_block("plant", cfg.plant),
         controller=build_block("controller", cfg.controller, Te=cfg.Te),
-        estimator=optional("differentiator", cfg.estimator),
+        estimator=optional("estimator", cfg.estimator),
         scheme=optional("scheme", cfg.scheme),
         reference=optional("reference", cfg.reference),
         noise=noise,

@@ -35,31 +35,33 @@ class TheoremConditionWarning(UserWarning):
 
 
 class SimulationDiverged(SlidingModeError, RuntimeError):
-    """A state became non-finite or left its configured bound.
+    """A state became non-finite or left its divergence limit.
 
     Attributes
     ----------
     time : float
-        Time of the integration step at which the state left its bound.
+        Time of the integration step at which the state left its limit.
     state : str
         Name of the offending state.
     value : float
         Its value at that step.
+    limit : float
+        The divergence limit on ``|state|`` (inf when none was set).
     result : SimResult
         The trajectory recorded up to the divergence.
     """
 
-    def __init__(self, time: float, state: str, value: float, bound: float,
+    def __init__(self, time: float, state: str, value: float, limit: float,
                  result: SimResult | Any) -> None:
         self.time = time
         self.state = state
         self.value = value
-        self.bound = bound
+        self.limit = limit
         self.result = result
         if value != value or abs(value) == float("inf"):
             why = f"became non-finite ({value})"
         else:
-            why = f"={value:.6g} left its bound |{state}| <= {bound:.6g}"
+            why = f"={value:.6g} left its limit |{state}| <= {limit:.6g}"
         super().__init__(
             f"simulation diverged at t={time:.6g} s: state {state} {why}; "
             "the partial result is in .result"

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 
 from slidingmode.errors import UnknownBlockError
 
-KINDS = ("controller", "differentiator", "plant", "reference", "scheme", "experiment")
+KINDS = ("controller", "estimator", "plant", "reference", "scheme", "experiment")
 
 _REGISTRY: dict[str, dict[str, Any]] = {kind: {} for kind in KINDS}
 

@@ -286,7 +286,7 @@ def evaluate_chunk(definition: dict[str, Any], index: int, workers: int | None =
             reference=[runs[j].reference for j in members],
             noise=[runs[j].noise for j in members],
             seed=[runs[j].config.seed for j in members], method=first.method,
-            bounds=first.limits, window=first.metrics.window, band=first.metrics.band,
+            limits=first.limits, window=first.metrics.window, band=first.metrics.band,
             workers=workers).metrics
         batch.insert(0, "point", [indices[j] for j in members])
         rows.append(batch.drop(columns="run"))

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from slidingmode import simulate
-from slidingmode.applications.base import LinearScheme
 from slidingmode.controllers.first_order import FirstOrderSMC
 from slidingmode.controllers.tuning import Bounds, warn_unmet
 from slidingmode.errors import ParameterError, TheoremConditionWarning
 from slidingmode.plants.double_integrators import FirstOrderExample, PerturbedDoubleIntegrator
+from slidingmode.schemes.base import LinearScheme
 from tests.controllers.order_fit import ORDER_TOLERANCE, fitted_order, steady_max
 
 TES = (0.02, 0.01, 0.005, 0.0025)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from slidingmode.applications.pendulum import DT, TE, PendulumScheme, pendulum_reference
 from slidingmode.controllers.switching_gain import Twisting
 from slidingmode.differentiators.levant import Levant
 from slidingmode.plants.pendulum import Pendulum
+from slidingmode.schemes.pendulum import DT, TE, PendulumScheme, pendulum_reference
 from slidingmode.sim import Noise, simulate
 
 T_FINAL = 3.0

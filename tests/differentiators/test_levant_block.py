@@ -16,7 +16,7 @@ DISCRETIZATIONS = ("euler", "taylor", "eigenvalue")
 
 
 def test_registered() -> None:
-    assert registry.get("differentiator", "levant") is Levant
+    assert registry.get("estimator", "levant") is Levant
 
 
 @pytest.mark.parametrize("L", [None, 0.0, -2.0, float("nan")])

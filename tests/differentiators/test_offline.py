@@ -35,7 +35,7 @@ def test_bad_input() -> None:
         differentiate([], 0.1, "euler")
     with pytest.raises(ParameterError, match=r"Te=0 must be > 0"):
         differentiate([1.0], 0, "euler")
-    with pytest.raises(ConfigError, match=r"unknown differentiator 'spline'"):
+    with pytest.raises(ConfigError, match=r"unknown estimator 'spline'"):
         differentiate([1.0], 0.1, "spline")
     with pytest.raises(ParameterError, match=r"channel=1: differentiate takes one signal"):
         differentiate([1.0], 0.1, "euler", channel=1)

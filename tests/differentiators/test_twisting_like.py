@@ -24,7 +24,7 @@ def signal(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def test_registered() -> None:
-    assert registry.get("differentiator", "twisting-like") is TwistingLike
+    assert registry.get("estimator", "twisting-like") is TwistingLike
 
 
 def test_figure_4_2_estimate_converges_and_stays_close() -> None:

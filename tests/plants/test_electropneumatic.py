@@ -5,12 +5,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from slidingmode.applications.electropneumatic import ElectropneumaticRD2
 from slidingmode.controllers.first_order import FirstOrderSMC
 from slidingmode.differentiators.base import PassThrough
 from slidingmode.errors import ParameterError
 from slidingmode.plants.electropneumatic import Electropneumatic
 from slidingmode.references import Sines
+from slidingmode.schemes.electropneumatic import ElectropneumaticRD2
 from slidingmode.sim.engine import simulate
 
 relaxed = settings(deadline=None, max_examples=60)  # the first call compiles

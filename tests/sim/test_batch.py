@@ -91,10 +91,10 @@ def test_runs_reach_the_real_sliding_set_from_anywhere() -> None:
 def test_a_diverged_run_is_reported_and_the_others_finish() -> None:
     ctrl = Twisting(Te=0.01, K_m=15.0, gamma=5.0)
     x0 = [[10.0, 10.0], [0.1, 0.0]]
-    res = simulate_batch(PerturbedDoubleIntegrator(), ctrl, x0=x0, bounds={"z1": 10.5},
+    res = simulate_batch(PerturbedDoubleIntegrator(), ctrl, x0=x0, limits={"z1": 10.5},
                          **LOOP).metrics
     with pytest.raises(SimulationDiverged) as info:
-        simulate(PerturbedDoubleIntegrator(), ctrl, x0=x0[0], bounds={"z1": 10.5}, **LOOP)
+        simulate(PerturbedDoubleIntegrator(), ctrl, x0=x0[0], limits={"z1": 10.5}, **LOOP)
     assert list(res["status"]) == ["diverged", "ok"]
     assert res.loc[0, "t_end"] == info.value.time and res.loc[0, "diverged_state"] == "z1"
     assert math.isnan(res.loc[0, "s.sigma.rms"]) and not math.isnan(res.loc[1, "s.sigma.rms"])

@@ -9,10 +9,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from slidingmode import Noise, ParameterError, SimulationDiverged, simulate
-from slidingmode.applications.base import LinearScheme
 from slidingmode.controllers.switching_gain import Twisting
 from slidingmode.plants.double_integrators import FirstOrderExample, PerturbedDoubleIntegrator
 from slidingmode.references import Sines
+from slidingmode.schemes.base import LinearScheme
 from slidingmode.sim import engine
 
 from .loop_blocks import (
@@ -98,8 +98,8 @@ def test_te_must_be_a_whole_multiple_of_dt() -> None:
     ({"t_final": -1.0}, "t_final=-1.0 must be > 0"),
     ({"method": "rk45"}, "method='rk45'"),
     ({"decimate": 0}, "decimate=0 must be >= 1"),
-    ({"bounds": {"zz": 1.0}}, "bounds names state 'zz'"),
-    ({"bounds": [1.0]}, "bounds has 1 values; the plant has 2 states"),
+    ({"limits": {"zz": 1.0}}, "limits names state 'zz'"),
+    ({"limits": [1.0]}, "limits has 1 values; the plant has 2 states"),
     # the controller is sampled at its own Te: a loop at another Te is refused
     ({"Te": 0.02}, r"controller Te=0\.01 differs from the loop Te=0\.02"),
     # twisting reads (sigma, sigma'): a one-row C cannot give sigma'
@@ -192,7 +192,7 @@ def test_decimation_keeps_every_nth_sample() -> None:
 def test_leaving_a_bound_raises_with_time_state_and_partial_result() -> None:
     with pytest.raises(SimulationDiverged) as info:
         simulate(PerturbedDoubleIntegrator(), Twisting(Te=0.01, K_m=15, gamma=5), Te=0.01,
-                 dt=0.001, t_final=10.0, x0=[10.0, 10.0], bounds={"z1": 10.5})
+                 dt=0.001, t_final=10.0, x0=[10.0, 10.0], limits={"z1": 10.5})
     err = info.value
     assert err.state == "z1" and err.value > 10.5
     assert 0.05 < err.time < 0.3

@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 from slidingmode import simulate
-from slidingmode.applications.base import LinearScheme
 from slidingmode.controllers.first_order import FirstOrderSMC
 from slidingmode.controllers.switching_gain import Twisting
 from slidingmode.plants.double_integrators import FirstOrderExample, PerturbedDoubleIntegrator
+from slidingmode.schemes.base import LinearScheme
 
 
 def slope(xs, ys) -> float:

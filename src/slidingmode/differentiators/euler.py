@@ -49,7 +49,7 @@ def euler_reset(y0, p, st):
     st[0] = f0 if math.isfinite(f0) else 0.0
 
 
-@register("differentiator", "euler")
+@register("estimator", "euler")
 class Euler(Differentiator):
     """Backward-difference differentiator of any order (Section 1.5, Figure 1.5).
 

@@ -245,7 +245,7 @@ def _hurwitz_roots(kappa: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-@register("differentiator", "levant")
+@register("estimator", "levant")
 class Levant(Differentiator):
     """Levant's arbitrary-order robust exact differentiator (1.50)-(1.52).
 

@@ -67,7 +67,7 @@ def differentiate(y: ArrayLike, Te: float, method: str = "levant", *,
         raise ParameterError("y is empty; differentiate needs at least one sample")
     Te = validation.positive("Te", Te)
     path = validation.choice("path", path, ("compiled", "python"))
-    cls = registry.get("differentiator", method)
+    cls = registry.get("estimator", method)
     if "channel" in options:
         raise ParameterError(f"channel={options['channel']!r}: differentiate takes one signal, "
                              "so there is no channel to choose")

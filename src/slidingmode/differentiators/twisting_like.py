@@ -94,7 +94,7 @@ def _per_stage(name: str, value: float | Sequence[float], stages: int) -> list[f
     return values
 
 
-@register("differentiator", "twisting-like")
+@register("estimator", "twisting-like")
 class TwistingLike(Differentiator):
     """Twisting-like differentiator (TWLD) (4.37)-(4.39), cascaded for higher orders.
 

@@ -47,7 +47,7 @@ def run(blocks: Blocks, controller: tuple[str, dict[str, Any]], Te: float) -> Si
     """One run of Section 7.2.3 (bounded, so that beta < 1 stops when it diverges)."""
     try:
         return blocks.simulate(PLANT, controller, Te=Te, dt=Te / 10.0, t_final=T_FINAL,
-                               x0=(1.0, 0.0), bounds={"z1": 1e3, "z2": 1e4})
+                               x0=(1.0, 0.0), limits={"z1": 1e3, "z2": 1e4})
     except SimulationDiverged as exc:
         blocks.notes.append(f"{controller[0]} beta={controller[1].get('beta')} Te={Te}: {exc}")
         return exc.result

@@ -173,7 +173,7 @@ class Blocks:
         """
         ctrl = self.make("controller", controller[0], Te=options["Te"], **controller[1])
         plnt = self.make("plant", plant[0], **plant[1])
-        est = None if estimator is None else self.make("differentiator", estimator[0],
+        est = None if estimator is None else self.make("estimator", estimator[0],
                                                         **estimator[1])
         if ctrl is None or plnt is None or (estimator is not None and est is None):
             return None

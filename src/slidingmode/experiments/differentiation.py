@@ -47,8 +47,8 @@ def differentiate(estimator: Any, t: np.ndarray, f: np.ndarray) -> np.ndarray:
 def hosm_vs_euler(blocks: Blocks, amplitude: float) -> dict[str, Any] | None:
     """(1.52) with L = 5 and Euler differences on 5 sin t + noise of ``amplitude``."""
     Te = FIG_1_5["Te"]
-    hosm = blocks.make("differentiator", "levant", Te=Te, L=FIG_1_5["L"], order=2)
-    euler = blocks.make("differentiator", "euler", Te=Te, order=2)
+    hosm = blocks.make("estimator", "levant", Te=Te, L=FIG_1_5["L"], order=2)
+    euler = blocks.make("estimator", "euler", Te=Te, order=2)
     if hosm is None or euler is None:
         return None
     t, f = sampled(lambda s: 5.0 * np.sin(s), Te, FIG_1_5["t_final"], amplitude)
@@ -144,7 +144,7 @@ FIG_4_2 = {"Te": 1e-3, "t_final": 10.0, "window": (5.0, 10.0), "noise": 5e-3}
 def section_4_3(quick: bool = False) -> Study:
     """The twisting-like differentiator of Section 4.3.2."""
     blocks = Blocks()
-    twld = blocks.make("differentiator", "twisting-like", Te=FIG_4_2["Te"], L=40.0, K_m=120.0,
+    twld = blocks.make("estimator", "twisting-like", Te=FIG_4_2["Te"], L=40.0, K_m=120.0,
                        gamma=6.0)
     run = None
     if twld is not None:

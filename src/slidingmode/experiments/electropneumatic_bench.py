@@ -17,7 +17,7 @@ sigma' fully): (9.6)'s own gains (K_m = 0.5, a_M = 0.1) follow accelerations up
 to 3 m/s^2 only and every simulated loop then hits the end stops. The plant is
 5 % heavier and its valve 10 % larger and leakier than the nominal model of the
 equivalent control, so that the laws have an uncertainty to reject (the set-up
-of tests/applications/test_electropneumatic_benchmark.py). ``"ideal"``: the
+of tests/schemes/test_electropneumatic_benchmark.py). ``"ideal"``: the
 nominal plant itself, its velocity measured and its acceleration taken from the
 model, which isolates the control laws from the differentiators and the model
 error. The figures show the bench-like runs.
@@ -31,7 +31,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from slidingmode import metrics
-from slidingmode.applications.electropneumatic_benchmark import (
+from slidingmode.experiments import figures
+from slidingmode.experiments.base import Blocks, Experiment, Figures, Row, Study, rows_from
+from slidingmode.registry import register
+from slidingmode.schemes.electropneumatic_benchmark import (
     CONTROLLERS,
     INITIAL_STATE,
     QUIET_DIFFERENTIATOR,
@@ -41,9 +44,6 @@ from slidingmode.applications.electropneumatic_benchmark import (
     TE,
     WAVEFORM_CHANGES,
 )
-from slidingmode.experiments import figures
-from slidingmode.experiments.base import Blocks, Experiment, Figures, Row, Study, rows_from
-from slidingmode.registry import register
 from slidingmode.sim.result import SimResult
 
 T_FINAL = 50.0

@@ -21,10 +21,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from slidingmode import metrics
-from slidingmode.applications.pendulum import INITIAL_STATE, pendulum_reference
 from slidingmode.experiments import figures
 from slidingmode.experiments.base import Blocks, Experiment, Figures, Row, Study, rows_from
 from slidingmode.registry import register
+from slidingmode.schemes.pendulum import INITIAL_STATE, pendulum_reference
 from slidingmode.sim.noise import Noise
 from slidingmode.sim.result import SimResult
 

@@ -24,12 +24,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from slidingmode import validation
-from slidingmode.applications.base import Scheme
 from slidingmode.controllers.base import Controller
 from slidingmode.differentiators.base import Estimator
 from slidingmode.errors import ParameterError
 from slidingmode.plants.base import Plant
 from slidingmode.references import Reference
+from slidingmode.schemes.base import Scheme
 from slidingmode.sim import kernel
 from slidingmode.sim.engine import Loop, Window, Workspace, drive, initial_state, prepare
 from slidingmode.sim.noise import Noise
@@ -157,7 +157,7 @@ def simulate_batch(
     noise: Noise | Sequence[Noise] | None = None,
     seed: int | Sequence[int | None] | None = 0,
     method: str = "rk4",
-    bounds: Mapping[str, float] | Sequence[float] | None = None,
+    limits: Mapping[str, float] | Sequence[float] | None = None,
     window: Sequence[float] | None = None,
     band: float | None = None,
     decimate: int | None = None,
@@ -179,7 +179,7 @@ def simulate_batch(
         Each run starts from the controller's and scheme's reset states and has
         its own copy of the estimator's, scheme's and controller's state arrays,
         so one block object may serve runs that execute at the same time.
-    Te, dt, t_final, method, bounds, path
+    Te, dt, t_final, method, limits, path
         As for :func:`~slidingmode.sim.simulate`, common to every run.
     x0 : array_like, shape (n,) or (N, n)
         Initial state, shared or per run.
@@ -240,7 +240,7 @@ def simulate_batch(
             loops[key] = prepare(
                 plants[i], controllers[i], Te=Te, dt=dt, t_final=t_final,
                 estimator=copy.deepcopy(estimators[i]), scheme=copy.deepcopy(schemes[i]),
-                reference=references[i], noise=noises[i], method=method, bounds=bounds,
+                reference=references[i], noise=noises[i], method=method, limits=limits,
                 path=path)
         loop = loops[key]
         controllers[i].reset()

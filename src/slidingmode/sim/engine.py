@@ -16,13 +16,13 @@ from typing import Any
 import numpy as np
 
 from slidingmode import validation
-from slidingmode.applications.base import LinearScheme, Scheme
 from slidingmode.block import is_compiled, python_version
 from slidingmode.controllers.base import Controller
 from slidingmode.differentiators.base import Estimator, PassThrough
 from slidingmode.errors import ParameterError, SimulationDiverged
 from slidingmode.plants.base import Plant
 from slidingmode.references import N_DERIVATIVES, Reference, Sines
+from slidingmode.schemes.base import LinearScheme, Scheme
 from slidingmode.sim import kernel
 from slidingmode.sim.noise import Noise, quantize
 from slidingmode.sim.result import SimResult
@@ -55,22 +55,22 @@ def sample_count(Te: float, t_final: float) -> int:
     return n
 
 
-def _bounds(plant: Plant, bounds: Mapping[str, float] | Sequence[float] | None) -> np.ndarray:
+def _limits(plant: Plant, limits: Mapping[str, float] | Sequence[float] | None) -> np.ndarray:
     out = np.full(plant.n_states, np.inf)
-    if bounds is None:
+    if limits is None:
         return out
-    if isinstance(bounds, Mapping):
-        for name, b in bounds.items():
+    if isinstance(limits, Mapping):
+        for name, b in limits.items():
             if name not in plant.state_names:
-                raise ParameterError(f"bounds names state {name!r}; the plant's states are "
+                raise ParameterError(f"limits names state {name!r}; the plant's states are "
                                      f"{', '.join(plant.state_names)}")
-            out[plant.state_names.index(name)] = validation.positive(f"bounds.{name}", b)
+            out[plant.state_names.index(name)] = validation.positive(f"limits.{name}", b)
         return out
-    values = list(bounds)
+    values = list(limits)
     if len(values) != plant.n_states:
-        raise ParameterError(f"bounds has {len(values)} values; the plant has "
+        raise ParameterError(f"limits has {len(values)} values; the plant has "
                              f"{plant.n_states} states")
-    return np.array([validation.positive(f"bounds[{i}]", b) for i, b in enumerate(values)])
+    return np.array([validation.positive(f"limits[{i}]", b) for i, b in enumerate(values)])
 
 
 @dataclass
@@ -92,16 +92,16 @@ class Loop:
     m_sub: int
     n_samples: int
     method: int
-    bound: np.ndarray
+    limits: np.ndarray
     quant: np.ndarray
     names: dict[str, tuple[str, ...]]
     compiled: bool
     run: Callable[..., tuple[int, int, int, float, float]]
 
     @property
-    def limit(self) -> np.ndarray:
-        """The bounds as the kernel takes them: finite, so that inf also leaves them."""
-        return np.minimum(self.bound, np.finfo(np.float64).max)
+    def finite_limits(self) -> np.ndarray:
+        """The limits as the kernel takes them: finite, so that inf also leaves them."""
+        return np.minimum(self.limits, np.finfo(np.float64).max)
 
     @property
     def path(self) -> str:
@@ -124,7 +124,7 @@ def prepare(
     reference: Reference | None = None,
     noise: Noise | None = None,
     method: str = "rk4",
-    bounds: Mapping[str, float] | Sequence[float] | None = None,
+    limits: Mapping[str, float] | Sequence[float] | None = None,
     path: str = "auto",
 ) -> Loop:
     """Check the loop's settings, bind the blocks and pick the kernel (see :func:`simulate`)."""
@@ -161,7 +161,7 @@ def prepare(
            else kernel.python_loop([python_version(fn) for fn in blocks]))
     return Loop(plant=plant, controller=controller, estimator=estimator, scheme=scheme,
                 reference=reference, noise=noise, Te=Te, dt=dt, m_sub=m_sub,
-                n_samples=n_samples, method=METHODS[method], bound=_bounds(plant, bounds),
+                n_samples=n_samples, method=METHODS[method], limits=_limits(plant, limits),
                 quant=noise.steps(len(measured)), names=names, compiled=use_compiled, run=run)
 
 
@@ -245,7 +245,7 @@ class Workspace:
             loop.plant.params, loop.estimator.params, self.est_state, loop.reference.params,
             loop.scheme.params, self.scheme_state, loop.controller.params, self.ctrl_state,
             x, k, k_stop, loop.Te, loop.dt, loop.m_sub, loop.method,
-            noise, loop.quant, loop.limit,
+            noise, loop.quant, loop.finite_limits,
             sig["y"], sig["z"], sig["r"], sig["s"], sig["u"], sig["w"], sig["info"],
             self.decimate, rec["t"], rec["x"], rec["y"], rec["z"], rec["s"], rec["u"], rec["w"],
             rec["r"], rec["info"],
@@ -316,7 +316,7 @@ def simulate(
     noise: Noise | None = None,
     seed: int | None = 0,
     method: str = "rk4",
-    bounds: Mapping[str, float] | Sequence[float] | None = None,
+    limits: Mapping[str, float] | Sequence[float] | None = None,
     decimate: int = 1,
     record_steps: int = 0,
     path: str = "auto",
@@ -343,9 +343,9 @@ def simulate(
         Seed of the measurement noise (numpy PCG64).
     method : {"rk4", "euler"}
         Fixed-step integrator of the plant.
-    bounds : mapping or sequence, optional
-        ``|x_i| <= bound_i`` for every state; leaving it (or becoming non-finite)
-        raises :class:`SimulationDiverged` carrying the partial result.
+    limits : mapping or sequence, optional
+        Divergence limits ``|x_i| <= limit_i`` for every state; leaving them (or
+        becoming non-finite) raises :class:`SimulationDiverged` carrying the partial result.
     decimate : int
         Record every ``decimate``-th sample.
     record_steps : int
@@ -360,7 +360,7 @@ def simulate(
     """
     loop = prepare(plant, controller, Te=Te, dt=dt, t_final=t_final, estimator=estimator,
                    scheme=scheme, reference=reference, noise=noise, method=method,
-                   bounds=bounds, path=path)
+                   limits=limits, path=path)
     decimate = validation.integer("decimate", decimate, minimum=1)
     record_steps = validation.integer("record_steps", record_steps, minimum=0)
     x = initial_state(plant, x0)
@@ -375,5 +375,5 @@ def simulate(
     if status == kernel.DIVERGED:
         partial = ws.result(loop, x, int(k_fail) + 1, float(t_fail), True, seed, config)
         raise SimulationDiverged(float(t_fail), plant.state_names[int(i_fail)],
-                                 float(value), float(loop.bound[int(i_fail)]), partial)
+                                 float(value), float(loop.limits[int(i_fail)]), partial)
     return ws.result(loop, x, loop.n_samples, loop.n_samples * Te, False, seed, config)

@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 
 from slidingmode import registry, validation
-from slidingmode.applications.base import Scheme, nominal_plant
 from slidingmode.block import as_params
 from slidingmode.compiled import compiled
 from slidingmode.controllers.multi_loop import MultiLoop
@@ -34,6 +33,7 @@ from slidingmode.errors import ParameterError
 from slidingmode.plants import helicopter as heli
 from slidingmode.plants.helicopter import Helicopter3DOF
 from slidingmode.registry import register
+from slidingmode.schemes.base import Scheme, nominal_plant
 
 # params layout
 J_PSI, J_EPS, J_THETA, L_A, L_H, G, K_F = range(7)

@@ -7,12 +7,12 @@ import math
 import numpy as np
 
 from slidingmode import validation
-from slidingmode.applications.base import LinearScheme
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.errors import ParameterError
 from slidingmode.plants.pendulum import GRAVITY, MASS, Pendulum
 from slidingmode.references import Sines
 from slidingmode.registry import register
+from slidingmode.schemes.base import LinearScheme
 
 TE = 1.0e-3  # s, Section 5.2.2 (and 1e-4 in Figure 5.8)
 DT = 1.0e-5  # s, integration step of Section 5.2.2

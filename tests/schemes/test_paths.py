@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from slidingmode.applications.electropneumatic_benchmark import benchmark_loop
-from slidingmode.applications.helicopter import REST_STATE, HelicopterScheme, attitude_loops
 from slidingmode.plants.helicopter import Helicopter3DOF
+from slidingmode.schemes.electropneumatic_benchmark import benchmark_loop
+from slidingmode.schemes.helicopter import REST_STATE, HelicopterScheme, attitude_loops
 from slidingmode.sim.engine import simulate
 
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import pytest
 
 from slidingmode import ParameterError
-from slidingmode.applications.electropneumatic import ElectropneumaticRD2
-from slidingmode.applications.helicopter import HelicopterScheme
 from slidingmode.plants.electropneumatic import Electropneumatic
 from slidingmode.plants.helicopter import Helicopter3DOF
+from slidingmode.schemes.electropneumatic import ElectropneumaticRD2
+from slidingmode.schemes.helicopter import HelicopterScheme
 
 
 @pytest.mark.parametrize(("scheme", "plant", "heavier"), [

@@ -9,8 +9,8 @@ the pause and the first 10 s of the fast wave of (9.5).
 import numpy as np
 import pytest
 
-from slidingmode.applications.electropneumatic_benchmark import CONTROLLERS, benchmark_loop
 from slidingmode.plants.electropneumatic import PRESSURE_MAX, PRESSURE_MIN, Electropneumatic
+from slidingmode.schemes.electropneumatic_benchmark import CONTROLLERS, benchmark_loop
 from slidingmode.sim.engine import simulate
 
 # measured mean |y - y_ref| over [32, 40] s (m), with a margin; thesis Tables 9.3, 9.5, 9.6

@@ -5,7 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from slidingmode.applications.helicopter import (
+from slidingmode.errors import ParameterError
+from slidingmode.plants.helicopter import Helicopter3DOF
+from slidingmode.schemes.helicopter import (
     REST_STATE,
     THETA_F,
     THETA_RAW,
@@ -13,8 +15,6 @@ from slidingmode.applications.helicopter import (
     attitude_loops,
     turned_eight,
 )
-from slidingmode.errors import ParameterError
-from slidingmode.plants.helicopter import Helicopter3DOF
 from slidingmode.sim.engine import simulate
 
 TE = 0.01

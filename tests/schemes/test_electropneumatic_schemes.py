@@ -5,16 +5,16 @@ import math
 import numpy as np
 import pytest
 
-from slidingmode.applications.electropneumatic import (
+from slidingmode.differentiators.twisting_like import TwistingLike
+from slidingmode.errors import ParameterError
+from slidingmode.plants.electropneumatic import Electropneumatic
+from slidingmode.references import ElectropneumaticBenchmark
+from slidingmode.schemes.electropneumatic import (
     NOMINAL,
     ElectropneumaticRD2,
     ElectropneumaticRD3,
     psi_phi,
 )
-from slidingmode.applications.electropneumatic_benchmark import ElectropneumaticBenchmark
-from slidingmode.differentiators.twisting_like import TwistingLike
-from slidingmode.errors import ParameterError
-from slidingmode.plants.electropneumatic import Electropneumatic
 
 REFERENCE = ElectropneumaticBenchmark()
 STATES = [np.array(x) for x in ([4e5, 3e5, 0.1, 0.01], [2e5, 6e5, -0.4, -0.05],

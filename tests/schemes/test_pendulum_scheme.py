@@ -5,14 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from slidingmode.applications.pendulum import (
-    DT,
-    INITIAL_STATE,
-    TE,
-    PendulumScheme,
-    pendulum_reference,
-    sliding_bounds,
-)
 from slidingmode.controllers.switching_gain import (
     SecondOrderOutputFeedback,
     Twisting,
@@ -21,6 +13,14 @@ from slidingmode.controllers.switching_gain import (
 from slidingmode.differentiators.levant import Levant
 from slidingmode.errors import ParameterError
 from slidingmode.plants.pendulum import Pendulum
+from slidingmode.schemes.pendulum import (
+    DT,
+    INITIAL_STATE,
+    TE,
+    PendulumScheme,
+    pendulum_reference,
+    sliding_bounds,
+)
 from slidingmode.sim.engine import simulate
 from slidingmode.sim.noise import Noise
 

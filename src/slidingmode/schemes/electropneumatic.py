@@ -17,7 +17,6 @@ from __future__ import annotations
 from typing import ClassVar
 
 from slidingmode import validation
-from slidingmode.applications.base import Scheme, nominal_plant
 from slidingmode.block import as_params
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
@@ -38,6 +37,7 @@ from slidingmode.plants.electropneumatic import (
 from slidingmode.plants.end_stops import stop_acceleration
 from slidingmode.plants.pneumatic_flow import flow_alpha, flow_beta
 from slidingmode.registry import register
+from slidingmode.schemes.base import Scheme, nominal_plant
 
 # scheme params header; the nominal plant's params follow at NOMINAL
 LAMBDA, ORDER, I_PP, I_PN, I_V, I_Y, I_A, PHI_MIN = range(8)

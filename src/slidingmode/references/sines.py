@@ -1,41 +1,15 @@
-"""Reference signals r(t) and their first three derivatives.
-
-A reference writes ``r = (r, r', r'', r''')`` at time ``t`` through its compiled
-``core(t, p, r)``; schemes subtract it from the estimates to form tracking errors.
-"""
+"""Sums of sine waves with an offset, derivatives exact."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from typing import Any, ClassVar
-
-import numpy as np
+from collections.abc import Sequence
 
 from slidingmode import validation
-from slidingmode.block import Block, as_params
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
-from slidingmode.numerics import sign
+from slidingmode.references.base import Reference
 from slidingmode.registry import register
-
-N_DERIVATIVES = 4  # r and three derivatives: enough for relative degree 3
-
-
-class Reference(Block):
-    """Base class of references."""
-
-    core: ClassVar[Callable[..., None]]
-
-    def __init__(self, *, params: Sequence[float], **config: Any) -> None:
-        super().__init__(**config)
-        self.params = as_params(params)
-
-    def __call__(self, t: float) -> np.ndarray:
-        """``(r, r', r'', r''')`` at time ``t``."""
-        r = np.zeros(N_DERIVATIVES)
-        type(self).core(float(t), self.params, r)
-        return r
 
 
 @compiled
@@ -92,36 +66,3 @@ class Sines(Reference):
             params += [a, w, ph]
         super().__init__(params=params, offset=offset, amplitudes=amplitudes, omegas=omegas,
                          phases=phases)
-
-
-@compiled
-def square_core(t, p, r):
-    """r = A sign(sin(omega t + phi)); derivatives 0 between the jumps."""
-    r[0] = p[0] * sign(math.sin(p[1] * t + p[2]))
-    r[1] = 0.0
-    r[2] = 0.0
-    r[3] = 0.0
-
-
-@register("reference", "square")
-class Square(Reference):
-    """Square wave r = A sign(sin(omega t + phi)), as the reference of Table 7.5.
-
-    Parameters
-    ----------
-    amplitude : float
-        ``A`` (-5 in Table 7.5).
-    omega : float
-        Pulsation in rad/s (0.2 pi in Table 7.5), > 0.
-    phase : float
-        ``phi`` in rad.
-    """
-
-    core = staticmethod(square_core)
-
-    def __init__(self, *, amplitude: float, omega: float, phase: float = 0.0) -> None:
-        amplitude = validation.real("amplitude", amplitude)
-        omega = validation.positive("omega", omega)
-        phase = validation.real("phase", phase)
-        super().__init__(params=(amplitude, omega, phase), amplitude=amplitude, omega=omega,
-                         phase=phase)

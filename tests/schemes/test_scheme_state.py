@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from slidingmode.applications.base import LinearScheme
-from slidingmode.applications.helicopter import (
+from slidingmode.plants.helicopter import Helicopter3DOF
+from slidingmode.schemes.base import LinearScheme
+from slidingmode.schemes.helicopter import (
     N_STATE,
     REST_STATE,
     THETA_F,
     HelicopterScheme,
     attitude_loops,
 )
-from slidingmode.plants.helicopter import Helicopter3DOF
 from slidingmode.sim.batch import simulate_batch
 from slidingmode.sim.engine import simulate
 from slidingmode.sim.noise import Noise
