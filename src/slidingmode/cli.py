@@ -16,7 +16,7 @@ from rich.console import Console
 
 from slidingmode import commands
 from slidingmode._version import __version__
-from slidingmode.errors import ConfigError, ParameterError
+from slidingmode.errors import BlockError, ConfigError, ParameterError
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
         rc = app(args=argv, standalone_mode=False)
     except typer.Exit as exc:
         return exc.exit_code
-    except (ParameterError, ConfigError) as exc:
+    except (ParameterError, ConfigError, BlockError) as exc:
         _error(str(exc))
         return EXIT_BAD_INPUT
     except typer.Abort:

@@ -23,6 +23,16 @@ class ConfigError(SlidingModeError, ValueError):
     """A run configuration (TOML) is malformed or names an unknown block."""
 
 
+class BlockError(SlidingModeError, TypeError):
+    """A block is written wrongly: a missing core, a core of the wrong arity, or a
+    core that reads or writes outside its arrays, leaves an output unwritten,
+    returns a value, differs between its compiled and Python versions or fails
+    to compile.
+
+    The message names the block, the core, the array and the index.
+    """
+
+
 class UnknownBlockError(ConfigError, KeyError):
     """A registry lookup for an id that is not registered."""
 

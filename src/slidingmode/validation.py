@@ -20,6 +20,9 @@ def shown(value: object) -> str:
 
 
 def _finite(name: str, value: float) -> float:
+    # float(True) is 1.0: a boolean where a number belongs is a mistake, not a 1
+    if isinstance(value, bool) or isinstance(value, str):
+        raise ParameterError(f"{name}={shown(value)} must be a real number")
     try:
         v = float(value)
     except (TypeError, ValueError):

@@ -17,29 +17,36 @@ signals named by ``info_names`` into ``info`` and the control into ``u``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from types import MappingProxyType
 from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from slidingmode import validation
 from slidingmode.block import Block, as_params
 from slidingmode.controllers.tuning import Bounds, Condition
+from slidingmode.errors import BlockError
+from slidingmode.params import Param, positive
 
 
-class Controller(Block):
-    """Base class of controllers; subclasses set the class variables and ``core``.
+class Controller(Block, abstract=True):
+    """Base class of controllers; subclasses declare their parameters and ``core``.
 
     Class variables
     ---------------
     order : int
         Sliding order r: in real sliding, ``|sigma| = O(Te^r)``.
     needs : int
-        How many of ``(sigma, sigma', ...)`` ``step`` reads.
+        How many of ``(sigma, sigma', ...)`` ``step`` reads: ``core`` may read
+        ``s[0] .. s[needs - 1]`` only.
     info_names : tuple of str
-        Names of the internal signals written to ``info`` (adaptive gain, layer, ...).
+        Names of the internal signals written to ``info`` (adaptive gain, layer, ...);
+        ``core`` writes ``info[0] .. info[len(info_names) - 1]``.
     n_controls : int
         Number of control channels written to ``u`` (1 for every SISO law).
+
+    Every controller has the parameter ``Te``, its sampling period; a subclass
+    gives its initial ``state`` by :meth:`initial_state`.
     """
 
     order: ClassVar[int] = 1
@@ -47,17 +54,36 @@ class Controller(Block):
     info_names: ClassVar[tuple[str, ...]] = ()
     n_controls: ClassVar[int] = 1
     core: ClassVar[Callable[..., None]]
+    cores = MappingProxyType({"core": 6})
+    core_arguments = MappingProxyType({"core": "(t, s, p, st, info, u)"})
 
-    def __init__(self, *, Te: float, params: ArrayLike, state0: ArrayLike = (),
-                 **config: Any) -> None:
-        super().__init__(Te=Te, **config)
-        self.Te = validation.positive("Te", Te)
-        self.params = as_params(params)
-        self._state0 = as_params(state0) if len(np.atleast_1d(state0)) else np.zeros(1)
+    Te = Param("sampling period of the controller", unit="s", check=positive)
+
+    @classmethod
+    def check_class(cls) -> None:
+        super().check_class()
+        for name in ("order", "needs", "n_controls"):
+            value = getattr(cls, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise BlockError(f"{cls.__qualname__}.{name}={value!r} must be a whole "
+                                 "number >= 1")
+        names = cls.info_names
+        if not isinstance(names, tuple) or not all(isinstance(n, str) for n in names):
+            raise BlockError(f"{cls.__qualname__}.info_names={names!r} must be a tuple of "
+                             "strings")
+
+    def __init__(self, **values: Any) -> None:
+        super().__init__(**values)
+        state0 = as_params(self.initial_state())
+        self._state0 = state0 if state0.size else np.zeros(1)
         self.state = self._state0.copy()
         self._info = np.zeros(max(1, len(self.info_names)))
         self._u = np.zeros(self.n_controls)
         self._s = np.zeros(max(1, self.needs))
+
+    def initial_state(self) -> ArrayLike:
+        """The internal state before the first sample (empty: a law without memory)."""
+        return ()
 
     def reset(self) -> None:
         """Restore the initial internal state; the next ``step`` behaves as the first."""

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
@@ -16,6 +15,7 @@ from slidingmode.controllers.tuning import (
     warn_unmet_given,
 )
 from slidingmode.numerics import switching
+from slidingmode.params import Param, nonnegative, one_of, positive
 from slidingmode.registry import register
 
 SWITCHING_FUNCTIONS = ("sign", "sat", "atan", "tanh")
@@ -83,19 +83,21 @@ class FirstOrderSMC(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("K",)
     core = staticmethod(first_order_core)
 
-    def __init__(self, *, Te: float, K: float, function: str = "sign",
-                 delta: float = 0.01, a_M: float | None = None, b_m: float | None = None,
-                 b_M: float | None = None) -> None:
-        K = validation.positive("K", K)
-        self.function = validation.choice("function", function, SWITCHING_FUNCTIONS)
-        kind = SWITCHING_FUNCTIONS.index(self.function)
-        delta = validation.positive("delta", delta)
-        self.K = K
-        self.delta = delta
-        given = given_bounds(a_M=a_M, b_m=b_m, b_M=b_M)
-        super().__init__(Te=Te, params=(K, kind, delta), K=K, function=function, delta=delta,
-                         **given)
-        warn_unmet_given(self, given)
+    K = Param("gain K of (1.18); (1.20) asks K > a_M / b_m", check=positive)
+    function = Param("switching function: sign (1.18), sat (1.26), atan (1.27), tanh (1.28)",
+                     default="sign", check=one_of(*SWITCHING_FUNCTIONS))
+    delta = Param("boundary-layer width of the smooth functions", default=0.01,
+                  check=positive)
+    a_M = Param("bound |a| <= a_M of (1.9), for the theorem check", default=None,
+                check=nonnegative)
+    b_m = Param("lower bound b_m of (1.9)", default=None, check=positive)
+    b_M = Param("upper bound b_M of (1.9)", default=None, check=positive)
+
+    def setup(self) -> None:
+        warn_unmet_given(self, given_bounds(a_M=self.a_M, b_m=self.b_m, b_M=self.b_M))
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.K, SWITCHING_FUNCTIONS.index(self.function), self.delta)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """(1.20) and, for the smooth functions, the sampled-layer condition."""

@@ -81,7 +81,7 @@ def _specialised(cores: tuple[Callable[..., None], ...], ids: tuple[str, ...]) -
     return _CLASSES[cores]
 
 
-class MultiLoop(Controller):
+class MultiLoop(Controller, abstract=True):
     """N single-input controllers on consecutive slices of ``s``; ``u[i]`` from loop ``i``.
 
     Parameters

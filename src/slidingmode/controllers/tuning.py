@@ -99,6 +99,12 @@ def warn_unmet(conditions: list[Condition], stacklevel: int = 3) -> None:
                           TheoremConditionWarning, stacklevel=stacklevel)
 
 
+#: ``stacklevel`` of a ``warnings.warn`` called in a block's ``setup`` that points at
+#: the constructor call (setup <- Block.__init__ <- kind's __init__ <- caller); add
+#: one for each helper function between ``setup`` and ``warnings.warn``
+SETUP_STACKLEVEL = 4
+
+
 def given_bounds(**values: float | None) -> dict[str, float]:
     """The bounds actually passed to a constructor (those not None), for its config."""
     return {name: value for name, value in values.items() if value is not None}
@@ -107,11 +113,12 @@ def given_bounds(**values: float | None) -> dict[str, float]:
 def warn_unmet_given(controller: Controller, given: dict[str, float]) -> None:
     """Warn for each unmet condition of ``controller`` under the bounds given to it.
 
-    Controllers that accept bounds as optional constructor arguments call this at
-    the end of ``__init__``; with no bound given nothing is checked.
+    Controllers that accept bounds as optional parameters call this from
+    ``setup``; with no bound given nothing is checked. The warning points at the
+    line that built the controller (``setup`` runs five frames below it).
     """
     if given:
-        warn_unmet(controller.conditions(Bounds(**given)), stacklevel=4)
+        warn_unmet(controller.conditions(Bounds(**given)), stacklevel=SETUP_STACKLEVEL + 2)
 
 
 def check(controller: Controller, bounds: Bounds) -> dict[str, Any]:

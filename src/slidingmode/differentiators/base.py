@@ -15,6 +15,7 @@ Differentiators are estimators whose ``z`` holds a signal and its derivatives.
 from __future__ import annotations
 
 from collections.abc import Callable
+from types import MappingProxyType
 from typing import Any, ClassVar
 
 import numpy as np
@@ -37,18 +38,26 @@ def stateless_reset(y0, p, st):
     return
 
 
-class Estimator(Block):
-    """Base class of estimators (differentiators, observers, pass-through)."""
+class Estimator(Block, abstract=True):
+    """Base class of estimators (differentiators, observers, pass-through).
+
+    A subclass declares its parameters, ``core`` and optionally ``reset_core``,
+    and says the length of its state by :meth:`state_size`.
+    """
 
     core: ClassVar[Callable[..., None]]
     reset_core: ClassVar[Callable[..., None]] = staticmethod(stateless_reset)
+    cores = MappingProxyType({"core": 5, "reset_core": 3})
+    core_arguments = MappingProxyType({"core": "(t, y, p, st, z)", "reset_core": "(y0, p, st)"})
 
-    def __init__(self, *, params: ArrayLike = (0.0,), state_size: int = 1,
-                 **config: Any) -> None:
-        super().__init__(**config)
-        self.params = as_params(params)
-        self.state = np.zeros(max(1, state_size))
+    def __init__(self, **values: Any) -> None:
+        super().__init__(**values)
+        self.state = np.zeros(max(1, self.state_size()))
         self.output_names: tuple[str, ...] = ()
+
+    def state_size(self) -> int:
+        """Length of the state array ``st`` of the cores (one entry by default)."""
+        return 1
 
     def bind(self, measured: tuple[str, ...]) -> tuple[str, ...]:
         """Attach to the measured channels ``measured``; return the names of ``z``.
@@ -73,6 +82,3 @@ class PassThrough(Estimator):
     """No estimator: the controller sees the measurements themselves (z = y)."""
 
     core = staticmethod(pass_through)
-
-    def __init__(self) -> None:
-        super().__init__()

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.differentiators.single_channel import Differentiator, copy_measurements
 from slidingmode.registry import register
@@ -66,10 +65,8 @@ class Euler(Differentiator):
     core = staticmethod(euler_core)
     reset_core = staticmethod(euler_reset)
 
-    def __init__(self, *, Te: float, order: int = 1, channel: int = 0) -> None:
-        Te = validation.positive("Te", Te)
-        order = validation.integer("order", order, minimum=1)
-        channel = self.check_channel(channel)
-        self.Te = Te
-        super().__init__(order=order, channel=channel, params=(channel, order, Te),
-                         state_size=order + 1, Te=Te)
+    def pack(self) -> tuple[float, ...]:
+        return (self.channel, self.order, self.Te)
+
+    def state_size(self) -> int:
+        return self.order + 1

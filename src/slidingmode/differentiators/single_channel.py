@@ -14,12 +14,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from numpy.typing import ArrayLike
-
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.differentiators.base import Estimator
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, positive, whole
 
 CHANNEL = 0  # params[CHANNEL] is the index of the differentiated channel
 
@@ -32,34 +30,22 @@ def copy_measurements(y, z, first):
             z[first + c] = y[c]
 
 
-class Differentiator(Estimator):
+class Differentiator(Estimator, abstract=True):
     """Base of the differentiators: order ``n``, differentiated ``channel``, output names.
 
-    Parameters
-    ----------
-    order : int
-        Number of derivatives estimated; ``z[i]`` estimates ``y^(i)``, ``i = 0..order``.
-    channel : int
-        Index of the measured channel that is differentiated.
-    params : array_like
-        The core's parameters; ``params[0]`` must be the channel.
-    state_size : int
-        Length of the core's state array.
+    ``z[i]`` estimates ``y^(i)`` for ``i = 0..order``; the core's ``params[0]``
+    must be the channel.
     """
 
-    def __init__(self, *, order: int, channel: int, params: ArrayLike, state_size: int,
-                 **config: Any) -> None:
-        super().__init__(params=params, state_size=state_size, order=order, channel=channel,
-                         **config)
-        self.order = order
-        self.channel = channel
-        # the scalar design API: one signal "y" (channels y0, y1, ... when channel > 0)
-        self.bind(("y",) if channel == 0 else tuple(f"y{c}" for c in range(channel + 1)))
+    Te = Param("sampling period", unit="s", check=positive)
+    order = Param("number of derivatives n estimated", default=1, check=whole(1))
+    channel = Param("index of the measured channel that is differentiated", default=0,
+                    check=whole(0))
 
-    @staticmethod
-    def check_channel(channel: object) -> int:
-        """``channel`` as a non-negative int, or raise naming it."""
-        return validation.integer("channel", channel, minimum=0)
+    def __init__(self, **values: Any) -> None:
+        super().__init__(**values)
+        # the scalar design API: one signal "y" (channels y0, y1, ... when channel > 0)
+        self.bind(("y",) if self.channel == 0 else tuple(f"y{c}" for c in range(self.channel + 1)))
 
     def bind(self, measured: tuple[str, ...]) -> tuple[str, ...]:
         """Names ``(y_d0, y_d1, ..., y_dn, *measured)`` for the measured names ``measured``

@@ -15,13 +15,15 @@ A plant supplies three compiled functions over its parameter array ``p``:
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, ClassVar
+from types import MappingProxyType
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from slidingmode.block import Block, as_params
 from slidingmode.compiled import compiled
+from slidingmode.errors import BlockError
 
 
 @compiled
@@ -37,13 +39,25 @@ def no_projection(t, x, p):
     return
 
 
-class Plant(Block):
-    """Base class of plants; subclasses set the names and the compiled functions.
+def _names(cls: type, attr: str, value: object, empty_ok: bool) -> None:
+    """Refuse names that are not a tuple of distinct strings (or an empty one where needed)."""
+    if (not isinstance(value, tuple) or not all(isinstance(n, str) and n for n in value)
+            or len(set(value)) != len(value)):
+        raise BlockError(f"{cls.__qualname__}.{attr}={value!r} must be a tuple of distinct "
+                         "non-empty strings")
+    if not value and not empty_ok:
+        raise BlockError(f"{cls.__qualname__}.{attr} is empty: a plant needs at least one; "
+                         "their number gives the dimension")
+
+
+class Plant(Block, abstract=True):
+    """Base class of plants; subclasses declare parameters, names and the compiled functions.
 
     Class variables
     ---------------
     state_names, input_names, output_names : tuple of str
-        Names of x, w and y; their lengths give the dimensions.
+        Names of x, w and y; their lengths give the dimensions. No
+        ``output_names`` (the default) means every state is measured.
     """
 
     state_names: ClassVar[tuple[str, ...]] = ()
@@ -52,10 +66,17 @@ class Plant(Block):
     rhs_core: ClassVar[Callable[..., None]]
     measure_core: ClassVar[Callable[..., None]] = staticmethod(measure_full_state)
     project_core: ClassVar[Callable[..., None]] = staticmethod(no_projection)
+    cores = MappingProxyType({"rhs_core": 5, "measure_core": 4, "project_core": 3})
+    core_arguments = MappingProxyType({"rhs_core": "(t, x, w, p, dx)",
+                                       "measure_core": "(t, x, p, y)",
+                                       "project_core": "(t, x, p)"})
 
-    def __init__(self, *, params: ArrayLike, **config: Any) -> None:
-        super().__init__(**config)
-        self.params = as_params(params)
+    @classmethod
+    def check_class(cls) -> None:
+        super().check_class()
+        _names(cls, "state_names", cls.state_names, empty_ok=False)
+        _names(cls, "input_names", cls.input_names, empty_ok=False)
+        _names(cls, "output_names", cls.output_names, empty_ok=True)
 
     @property
     def n_states(self) -> int:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
+from slidingmode.params import Param, positive
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
@@ -29,9 +29,7 @@ class FirstOrderExample(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("x1", "x2")
     rhs_core = staticmethod(first_order_example_rhs)
 
-    def __init__(self, *, alpha: float = 1.0) -> None:
-        alpha = validation.real("alpha", alpha)
-        super().__init__(params=(alpha,), alpha=alpha)
+    alpha = Param("amplitude alpha of the matched perturbation", default=1.0)
 
 
 @compiled
@@ -58,8 +56,7 @@ class PerturbedDoubleIntegrator(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("z1", "z2")
     rhs_core = staticmethod(perturbed_double_integrator_rhs)
 
-    def __init__(self, *, A: float = 5.0, omega: float = 0.2 * math.pi, b: float = 1.0) -> None:
-        A = validation.real("A", A)
-        omega = validation.real("omega", omega)
-        b = validation.positive("b", b)
-        super().__init__(params=(A, omega, b), A=A, omega=omega, b=b)
+    A = Param("perturbation amplitude (5 in Section 5.1)", default=5.0)
+    omega = Param("perturbation pulsation (0.2 pi in Section 5.1)", default=0.2 * math.pi,
+                  unit="rad/s")
+    b = Param("constant control gain (1 in (5.1))", default=1.0, check=positive)

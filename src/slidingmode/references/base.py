@@ -6,24 +6,23 @@ A reference writes ``r = (r, r', r'', r''')`` at time ``t`` through its compiled
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from typing import Any, ClassVar
+from collections.abc import Callable
+from types import MappingProxyType
+from typing import ClassVar
 
 import numpy as np
 
-from slidingmode.block import Block, as_params
+from slidingmode.block import Block
 
 N_DERIVATIVES = 4  # r and three derivatives: enough for relative degree 3
 
 
-class Reference(Block):
-    """Base class of references."""
+class Reference(Block, abstract=True):
+    """Base class of references; subclasses declare their parameters and ``core``."""
 
     core: ClassVar[Callable[..., None]]
-
-    def __init__(self, *, params: Sequence[float], **config: Any) -> None:
-        super().__init__(**config)
-        self.params = as_params(params)
+    cores = MappingProxyType({"core": 3})
+    core_arguments = MappingProxyType({"core": "(t, p, r)"})
 
     def __call__(self, t: float) -> np.ndarray:
         """``(r, r', r'', r''')`` at time ``t``."""

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, reals
 from slidingmode.references.base import Reference
 from slidingmode.registry import register
 
@@ -51,18 +50,22 @@ class Sines(Reference):
 
     core = staticmethod(sines_core)
 
-    def __init__(self, *, offset: float = 0.0, amplitudes: Sequence[float] = (),
-                 omegas: Sequence[float] = (), phases: Sequence[float] | None = None) -> None:
-        amplitudes = [validation.real(f"amplitudes[{i}]", a) for i, a in enumerate(amplitudes)]
-        omegas = [validation.real(f"omegas[{i}]", w) for i, w in enumerate(omegas)]
-        phases = [0.0] * len(amplitudes) if phases is None else [
-            validation.real(f"phases[{i}]", ph) for i, ph in enumerate(phases)]
-        if not len(amplitudes) == len(omegas) == len(phases):
+    offset = Param("constant part c", default=0.0)
+    amplitudes = Param("amplitude A_k of each wave", default=(), check=reals)
+    omegas = Param("pulsation omega_k of each wave", default=(), unit="rad/s", check=reals)
+    phases = Param("phase phi_k of each wave; None: all 0", default=None, unit="rad",
+                   check=reals)
+
+    def setup(self) -> None:
+        phases = (0.0,) * len(self.amplitudes) if self.phases is None else self.phases
+        if not len(self.amplitudes) == len(self.omegas) == len(phases):
             raise ParameterError(
                 f"amplitudes, omegas and phases must have equal lengths, got "
-                f"{len(amplitudes)}, {len(omegas)} and {len(phases)}")
-        params = [validation.real("offset", offset)]
-        for a, w, ph in zip(amplitudes, omegas, phases, strict=True):
-            params += [a, w, ph]
-        super().__init__(params=params, offset=offset, amplitudes=amplitudes, omegas=omegas,
-                         phases=phases)
+                f"{len(self.amplitudes)}, {len(self.omegas)} and {len(phases)}")
+        self.settle(phases=phases)
+
+    def pack(self) -> list[float]:
+        out = [self.offset]
+        for a, w, ph in zip(self.amplitudes, self.omegas, self.phases, strict=True):
+            out += [a, w, ph]
+        return out

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.numerics import sign
+from slidingmode.params import Param, positive
 from slidingmode.references.base import Reference
 from slidingmode.registry import register
 
@@ -36,9 +36,6 @@ class Square(Reference):
 
     core = staticmethod(square_core)
 
-    def __init__(self, *, amplitude: float, omega: float, phase: float = 0.0) -> None:
-        amplitude = validation.real("amplitude", amplitude)
-        omega = validation.positive("omega", omega)
-        phase = validation.real("phase", phase)
-        super().__init__(params=(amplitude, omega, phase), amplitude=amplitude, omega=omega,
-                         phase=phase)
+    amplitude = Param("amplitude A (-5 in Table 7.5)")
+    omega = Param("pulsation (0.2 pi in Table 7.5)", unit="rad/s", check=positive)
+    phase = Param("phase phi", default=0.0, unit="rad")

@@ -17,7 +17,8 @@ At each sample the loop calls ``sliding_core`` before the controller and
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
+from types import MappingProxyType
 from typing import Any, ClassVar
 
 import numpy as np
@@ -26,6 +27,7 @@ from numpy.typing import ArrayLike
 from slidingmode.block import Block, as_params
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, matrix
 from slidingmode.registry import register
 
 
@@ -45,31 +47,30 @@ def nominal_plant(cls: type[Any], nominal: Any) -> Any:
     return nominal
 
 
-class Scheme(Block):
+class Scheme(Block, abstract=True):
     """Base class of control schemes.
 
-    Parameters
-    ----------
-    params : sequence of float
-        The parameter array ``p`` of the cores, fixed after construction (a
-        subclass may rebuild it in :meth:`bind`, before a run).
-    state0 : array_like, optional
-        The initial state ``st`` of the cores; empty (the default) gives one
-        zero, the state of a scheme without memory.
-    **config
-        The keyword arguments that rebuild the scheme.
+    A subclass declares its parameters and the two cores, gives its initial
+    state ``st`` by :meth:`initial_state` (empty, the default, gives one zero:
+    the state of a scheme without memory) and implements :meth:`bind`.
     """
 
     sliding_core: ClassVar[Callable[..., None]]
     actuate_core: ClassVar[Callable[..., None]]
+    cores = MappingProxyType({"sliding_core": 6, "actuate_core": 7})
+    core_arguments = MappingProxyType({"sliding_core": "(t, z, r, p, st, s)",
+                                       "actuate_core": "(t, z, r, u, p, st, w)"})
 
-    def __init__(self, *, params: Sequence[float] | np.ndarray, state0: ArrayLike = (),
-                 **config: Any) -> None:
-        super().__init__(**config)
-        self.params = as_params(params)
-        self._state0 = as_params(state0) if len(np.atleast_1d(state0)) else np.zeros(1)
+    def __init__(self, **values: Any) -> None:
+        super().__init__(**values)
+        state0 = as_params(self.initial_state())
+        self._state0 = state0 if state0.size else np.zeros(1)
         self.state = self._state0.copy()
         self.sliding_names: tuple[str, ...] = ()
+
+    def initial_state(self) -> ArrayLike:
+        """The state ``st`` before the first sample (empty: no memory)."""
+        return ()
 
     def reset(self) -> None:
         """Restore the initial state in place; the simulator calls it before every run."""
@@ -121,16 +122,17 @@ class LinearScheme(Scheme):
     sliding_core = staticmethod(linear_sliding)
     actuate_core = staticmethod(direct_input)
 
-    def __init__(self, *, C: Sequence[Sequence[float]] | None = None) -> None:
-        self.C = None if C is None else np.atleast_2d(np.asarray(C, dtype=np.float64))
-        if self.C is not None and not np.all(np.isfinite(self.C)):
-            raise ParameterError(f"C={C!r} must hold finite numbers")
-        super().__init__(params=(0.0, 0.0), C=None if C is None else self.C.tolist())
+    C = Param("weights C[i][j] of the error e_j = z_j - r^(j) in s_i (1.5); None: s_i = e_i",
+              default=None, check=matrix)
+
+    def pack(self) -> list[float]:
+        # the layout (n_s, n_z, C) is known only once bound to the loop (bind)
+        return [0.0, 0.0]
 
     def bind(self, estimates: tuple[str, ...], needs: int, n_controls: int,
              plant_inputs: tuple[str, ...]) -> tuple[str, ...]:
         nz = len(estimates)
-        C = self.C if self.C is not None else np.eye(needs, max(nz, needs))
+        C = np.eye(needs, max(nz, needs)) if self.C is None else np.array(self.C)
         if C.shape[1] > nz:
             raise ParameterError(
                 f"C has {C.shape[1]} columns but the estimator gives {nz} estimates "
