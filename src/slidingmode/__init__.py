@@ -13,7 +13,9 @@ from slidingmode import (
     schemes,
 )
 from slidingmode._version import __version__
+from slidingmode.checker import check_block
 from slidingmode.errors import (
+    BlockError,
     ConfigError,
     ParameterError,
     SimulationDiverged,
@@ -22,6 +24,7 @@ from slidingmode.errors import (
 from slidingmode.sim import Noise, SimResult, simulate
 
 __all__ = [
+    "BlockError",
     "ConfigError",
     "Noise",
     "ParameterError",
@@ -29,6 +32,7 @@ __all__ = [
     "SimulationDiverged",
     "TheoremConditionWarning",
     "__version__",
+    "check_block",
     "controllers",
     "differentiators",
     "plants",

@@ -1,0 +1,193 @@
+"""``check_block(block)``: the full check of a block, like Gymnasium's environment checker.
+
+Where the shakedown (:mod:`slidingmode.shakedown`) checks one sample of a
+loop, :func:`check_block` checks a block on its own over many random inputs:
+
+* every core on bounds-checked arrays: no read or write outside an array, no
+  write to an input or to the parameters, every output entry written, no
+  returned value, no NaN from finite inputs (:func:`slidingmode.probes.checked_call`);
+* the compiled version equal to the Python version bit for bit at every draw;
+* determinism after ``reset()``: the same inputs from the initial state give
+  the same bits again, and ``reset()`` restores that initial state.
+
+It raises :class:`~slidingmode.errors.BlockError` at the first failure and
+returns a summary otherwise.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from slidingmode.controllers.base import Controller
+from slidingmode.differentiators.base import Estimator
+from slidingmode.errors import BlockError, ParameterError
+from slidingmode.plants.base import Plant
+from slidingmode.probes import INPUT, OUTPUT, PARAMS, STATE, Arg, checked_call
+from slidingmode.references.base import N_DERIVATIVES, Reference
+from slidingmode.schemes.base import Scheme
+from slidingmode.shakedown import block_name
+
+Draw = Callable[[np.random.Generator, dict[str, np.ndarray]], dict[str, np.ndarray]]
+
+
+def _call(block: Any, core: str, t: float | None, *args: Arg) -> dict[str, np.ndarray]:
+    return checked_call(block_name(block, core), getattr(type(block), core), t, args)
+
+
+def _plant_draw(plant: Plant, x: np.ndarray | None) -> Draw:
+    center = np.zeros(plant.n_states) if x is None else np.asarray(x, dtype=np.float64)
+
+    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        t = float(rng.uniform(0.0, 10.0))
+        xs = center * (1.0 + 1e-2 * rng.standard_normal(center.size)) + 1e-2 * (
+            rng.standard_normal(center.size))
+        w = rng.standard_normal(plant.n_inputs)
+        p = Arg("p", PARAMS, plant.params)
+        out = _call(plant, "rhs_core", t, Arg("x", INPUT, xs), Arg("w", INPUT, w), p,
+                    Arg("dx", OUTPUT, np.zeros(plant.n_states), "the plant's state_names"))
+        out |= _call(plant, "measure_core", t, Arg("x", INPUT, xs), p,
+                     Arg("y", OUTPUT, np.zeros(plant.n_outputs), "the plant's outputs"))
+        out |= _call(plant, "project_core", t, Arg("x", STATE, xs), p)
+        return out
+
+    return draw
+
+
+def _controller_draw(ctrl: Controller) -> Draw:
+    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return _call(ctrl, "core", float(rng.uniform(0.0, 10.0)),
+                     Arg("s", INPUT, rng.standard_normal(ctrl.needs),
+                         f"the controller declares needs = {ctrl.needs}"),
+                     Arg("p", PARAMS, ctrl.params), Arg("st", STATE, carried["st"]),
+                     Arg("info", OUTPUT, np.zeros(len(ctrl.info_names)),
+                         f"the controller declares info_names = {ctrl.info_names!r}"),
+                     Arg("u", OUTPUT, np.zeros(ctrl.n_controls),
+                         f"the controller declares n_controls = {ctrl.n_controls}"))
+
+    return draw
+
+
+def _estimator_draw(est: Estimator, n_measured: int) -> Draw:
+    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return _call(est, "core", float(rng.uniform(0.0, 10.0)),
+                     Arg("y", INPUT, rng.standard_normal(n_measured)),
+                     Arg("p", PARAMS, est.params), Arg("st", STATE, carried["st"]),
+                     Arg("z", OUTPUT, np.zeros(len(est.output_names)), "the estimates"))
+
+    return draw
+
+
+def _reference_draw(ref: Reference) -> Draw:
+    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return _call(ref, "core", float(rng.uniform(0.0, 10.0)), Arg("p", PARAMS, ref.params),
+                     Arg("r", OUTPUT, np.zeros(N_DERIVATIVES),
+                         "r and its first three derivatives"))
+
+    return draw
+
+
+def _scheme_draw(scheme: Scheme, n_z: int, n_controls: int, n_inputs: int) -> Draw:
+    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        t = float(rng.uniform(0.0, 10.0))
+        z = Arg("z", INPUT, rng.standard_normal(n_z))
+        r = Arg("r", INPUT, rng.standard_normal(N_DERIVATIVES))
+        p = Arg("p", PARAMS, scheme.params)
+        out = _call(scheme, "sliding_core", t, z, r, p, Arg("st", STATE, carried["st"]),
+                    Arg("s", OUTPUT, np.zeros(len(scheme.sliding_names)),
+                        "the sliding variables the scheme binds"))
+        out |= _call(scheme, "actuate_core", t, z, r,
+                     Arg("u", INPUT, rng.standard_normal(n_controls)), p,
+                     Arg("st", STATE, out["st"]),
+                     Arg("w", OUTPUT, np.zeros(n_inputs), "the plant's input_names"))
+        return out
+
+    return draw
+
+
+def _sequence(draw: Draw, state0: np.ndarray, draws: int, seed: int) -> list[np.ndarray]:
+    """Every output of ``draws`` draws from ``state0``, the state carried between them."""
+    rng = np.random.default_rng(seed)
+    carried = {"st": state0.copy()}
+    outputs: list[np.ndarray] = []
+    for _ in range(draws):
+        out = draw(rng, carried)
+        carried = {"st": out.get("st", carried["st"])}
+        outputs += [out[k] for k in sorted(out)]
+    return outputs
+
+
+def check_block(block: Any, *, plant: Plant | None = None,
+                controller: Controller | None = None, x: Any = None, draws: int = 50,
+                seed: int = 0) -> dict[str, Any]:
+    """Check ``block`` over ``draws`` random inputs; raise :class:`BlockError` at a fault.
+
+    Parameters
+    ----------
+    block : Plant, Controller, Estimator, Scheme or Reference
+        The block to check.
+    plant, controller : optional
+        The loop around a scheme (required for one: they give its dimensions);
+        ``plant`` also gives an estimator its measured channels.
+    x : array_like, optional
+        A plant state around which the plant's states are drawn (within 1 %);
+        zero by default. Give one inside the physical domain for plants that
+        have one (positive pressures, say).
+    draws : int
+        Number of random inputs (each call of each core is one draw).
+    seed : int
+        Seed of the random inputs.
+
+    Returns
+    -------
+    dict
+        ``block`` (its class name), ``cores`` (those checked) and ``draws``.
+    """
+    block = copy.deepcopy(block)  # binding and stepping must not touch the caller's block
+    state0 = getattr(block, "state", np.zeros(1)).copy()
+    if isinstance(block, Plant):
+        draw, cores = _plant_draw(block, x), ["rhs_core", "measure_core", "project_core"]
+    elif isinstance(block, Controller):
+        draw, cores = _controller_draw(block), ["core"]
+        state0 = block._state0.copy()
+    elif isinstance(block, Estimator):
+        n_channels = getattr(block, "channel", 0) + 1
+        measured = tuple(plant.output_names or plant.state_names) if plant else (
+            ("y",) if n_channels == 1 else tuple(f"y{c}" for c in range(n_channels)))
+        block.bind(measured)
+        y0 = np.random.default_rng(seed).standard_normal(len(measured))
+        state0 = _call(block, "reset_core", None, Arg("y0", INPUT, y0),
+                       Arg("p", PARAMS, block.params), Arg("st", STATE, block.state))["st"]
+        draw, cores = _estimator_draw(block, len(measured)), ["reset_core", "core"]
+    elif isinstance(block, Reference):
+        draw, cores = _reference_draw(block), ["core"]
+    elif isinstance(block, Scheme):
+        if plant is None or controller is None:
+            raise ParameterError("check_block(scheme) needs plant= and controller=: they give "
+                                 "the scheme's dimensions")
+        measured = tuple(plant.output_names or plant.state_names)
+        block.bind(measured, controller.needs, controller.n_controls, plant.input_names)
+        block.reset()
+        state0 = block.state.copy()
+        draw = _scheme_draw(block, len(measured), controller.n_controls, plant.n_inputs)
+        cores = ["sliding_core", "actuate_core"]
+    else:
+        raise ParameterError(f"block={block!r} must be a Plant, Controller, Estimator, Scheme "
+                             "or Reference instance")
+    first = _sequence(draw, state0, draws, seed)
+    again = _sequence(draw, state0, draws, seed)
+    for k, (a, b) in enumerate(zip(first, again, strict=True)):
+        if a.tobytes() != b.tobytes():
+            raise BlockError(f"{block_name(block, cores[-1])} is not deterministic: the same "
+                             f"inputs from the same state gave other bits (output {k}); a core "
+                             "may keep memory only in its state array")
+    if isinstance(block, Controller | Scheme):
+        block.state[:] = np.nan
+        block.reset()
+        if block.state.tobytes() != state0.tobytes():
+            raise BlockError(f"{block_name(block, cores[0])}: reset() does not restore the "
+                             "initial state")
+    return {"block": type(block).__qualname__, "cores": cores, "draws": draws}
