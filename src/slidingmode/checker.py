@@ -121,17 +121,18 @@ def _sequence(draw: Draw, state0: np.ndarray, draws: int, seed: int) -> list[np.
 
 
 def check_block(block: Any, *, plant: Plant | None = None,
-                controller: Controller | None = None, x: Any = None, draws: int = 50,
-                seed: int = 0) -> dict[str, Any]:
+                controller: Controller | None = None, estimator: Estimator | None = None,
+                x: Any = None, draws: int = 50, seed: int = 0) -> dict[str, Any]:
     """Check ``block`` over ``draws`` random inputs; raise :class:`BlockError` at a fault.
 
     Parameters
     ----------
     block : Plant, Controller, Estimator, Scheme or Reference
         The block to check.
-    plant, controller : optional
-        The loop around a scheme (required for one: they give its dimensions);
-        ``plant`` also gives an estimator its measured channels.
+    plant, controller, estimator : optional
+        The loop around a scheme (plant and controller are required for one:
+        they give its dimensions; the estimator, none by default, its
+        estimates); ``plant`` also gives an estimator its measured channels.
     x : array_like, optional
         A plant state around which the plant's states are drawn (within 1 %);
         zero by default. Give one inside the physical domain for plants that
@@ -168,11 +169,13 @@ def check_block(block: Any, *, plant: Plant | None = None,
         if plant is None or controller is None:
             raise ParameterError("check_block(scheme) needs plant= and controller=: they give "
                                  "the scheme's dimensions")
-        measured = tuple(plant.output_names or plant.state_names)
-        block.bind(measured, controller.needs, controller.n_controls, plant.input_names)
+        estimates = tuple(plant.output_names or plant.state_names)
+        if estimator is not None:
+            estimates = copy.deepcopy(estimator).bind(estimates)
+        block.bind(estimates, controller.needs, controller.n_controls, plant.input_names)
         block.reset()
         state0 = block.state.copy()
-        draw = _scheme_draw(block, len(measured), controller.n_controls, plant.n_inputs)
+        draw = _scheme_draw(block, len(estimates), controller.n_controls, plant.n_inputs)
         cores = ["sliding_core", "actuate_core"]
     else:
         raise ParameterError(f"block={block!r} must be a Plant, Controller, Estimator, Scheme "

@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 import inspect
 import re
+import traceback
 import types
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -125,6 +126,13 @@ def pure_python(fn: Callable[..., Any]) -> Callable[..., Any]:
     return types.FunctionType(py.__code__, names, py.__name__, py.__defaults__, py.__closure__)
 
 
+def raised_message(where: str, exc: Exception) -> str:
+    """One line for an exception raised by a core's Python version, at its innermost line."""
+    frame = traceback.extract_tb(exc.__traceback__)[-1]
+    first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    return f"{where} raises {type(exc).__name__} at {frame.filename}:{frame.lineno}: {first}"
+
+
 def _same_bits(a: np.ndarray, b: np.ndarray) -> int:
     """Index of the first entry where ``a`` and ``b`` differ in their bits, or -1."""
     diff = np.flatnonzero(a.view(np.int64) != b.view(np.int64))
@@ -147,7 +155,12 @@ def checked_call(where: str, fn: Callable[..., Any], t: float | None, args: Sequ
     # params may hold NaN on purpose (an optional parameter not given)
     finite_inputs = all(np.isfinite(a.values).all() for a in args if a.role in (INPUT, STATE))
     lead = () if t is None else (t,)
-    result = pure_python(fn)(*lead, *probes)
+    try:
+        result = pure_python(fn)(*lead, *probes)
+    except BlockError:
+        raise
+    except Exception as exc:
+        raise BlockError(raised_message(where, exc)) from exc
     if result is not None:
         raise BlockError(f"{where} returns {type(result).__name__} {result!r:.60}: a core "
                          "writes its results into its output array and returns nothing")

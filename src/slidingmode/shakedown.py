@@ -32,10 +32,11 @@ _LOCK = threading.Lock()
 
 
 def block_name(block: Any, core: str) -> str:
-    """``plant 'pendulum' (Pendulum.rhs_core)``: how messages name a block's core."""
+    """``plant 'pendulum' slidingmode.plants.pendulum.Pendulum.rhs_core``: how messages
+    name a block's core (the registered id, when it has one, then where it is defined)."""
     cls = type(block)
-    registered = f" {cls.id!r}" if cls.id else ""
-    return f"{cls.kind()}{registered} ({cls.__module__}.{cls.__qualname__}.{core})"
+    registered = f"{cls.id!r} " if cls.id else ""
+    return f"{cls.kind()} {registered}{cls.__module__}.{cls.__qualname__}.{core}"
 
 
 def _key(loop: Loop) -> tuple[Any, ...]:
