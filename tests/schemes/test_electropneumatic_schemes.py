@@ -124,7 +124,7 @@ def test_sliding_variable_9_7_and_its_derivative():
         s = np.zeros(2)
         scheme.sliding_core(1.0, z, r, scheme.params, scheme.state, s)
         assert s[0] == pytest.approx((0.2 - r[1]) + 40.0 * (0.03 - r[0]))
-        plant = scheme.nominal
+        plant = scheme.nominal_model
         a = (1.5 if acceleration == "estimate" else
              plant.rhs(1.0, [4e5, 3e5, 0.2, 0.03], [0.0])[2])  # v' of the nominal model
         assert s[1] == pytest.approx(a - r[2] + 40.0 * (0.2 - r[1]))

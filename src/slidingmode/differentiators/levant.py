@@ -39,12 +39,12 @@ from fractions import Fraction
 
 import numpy as np
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.differentiators import levant_gains
 from slidingmode.differentiators.single_channel import Differentiator, copy_measurements
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign, spow
+from slidingmode.params import Param, anything, one_of, positive, whole
 from slidingmode.registry import register
 
 DISCRETIZATIONS = ("euler", "taylor", "eigenvalue")
@@ -272,48 +272,52 @@ class Levant(Differentiator):
         accuracy benchmark (docs/differentiators.md).
     channel : int
         The measured channel that is differentiated (default 0).
+
+    Attributes
+    ----------
+    recursive_gains, nonrecursive_gains : numpy.ndarray
+        ``lambda_0..lambda_n`` of (1.50) and ``kappa_0..kappa_n`` of (1.51).
     """
 
     core = staticmethod(levant_core)
     reset_core = staticmethod(levant_reset)
 
-    def __init__(self, *, Te: float, L: float | None = None, order: int = 2,
-                 gains: str | list[float] | tuple[float, ...] = levant_gains.DEFAULT_GAIN_SET,
-                 form: str = "non-recursive", discretization: str = "eigenvalue",
-                 channel: int = 0) -> None:
-        Te = validation.positive("Te", Te)
-        if L is None:
-            raise ParameterError("L is required: the Lipschitz constant of f^(n), "
-                                 "a bound on |f^(n+1)| (> 0)")
-        L = validation.positive("L", L)
-        order = validation.integer("order", order, minimum=1)
-        form = validation.choice("form", form, FORMS)
-        discretization = validation.choice("discretization", discretization, DISCRETIZATIONS)
-        channel = self.check_channel(channel)
-        lam = levant_gains.recursive_gains(order, gains)
-        kappa = levant_gains.recursive_to_nonrecursive(lam)
-        N = order + 1
-        idx = np.arange(N)
-        rec_scaled = np.array([lam[order - i] * L ** (1.0 / (order - i + 1)) for i in idx])
-        nonrec_scaled = kappa * L ** ((idx + 1.0) / N)
-        taylor = np.array([Te**j / math.factorial(j) for j in idx])
-        if discretization == "eigenvalue":
-            roots = _hurwitz_roots(kappa)
-            ackermann = ackermann_vector(order)
-        else:
-            roots = np.zeros(N, dtype=complex)
-            ackermann = np.zeros(N)
-        header = [channel, order, Te, L, DISCRETIZATIONS.index(discretization),
-                  FORMS.index(form)]
-        params = np.concatenate([header, nonrec_scaled, rec_scaled, taylor, roots.real,
-                                 roots.imag, ackermann])
-        self.Te = Te
-        self.L = L
+    L = Param("the Lipschitz constant of f^(n), a bound on |f^(n+1)|", check=positive)
+    order = Param("number of derivatives n estimated (2 as (1.52))", default=2,
+                  check=whole(1))
+    gains = Param("recursive gains lambda_0..lambda_n of (1.50), or the name of a published "
+                  "set", default=levant_gains.DEFAULT_GAIN_SET,
+                  check=anything(f"one of {', '.join(map(repr, levant_gains.GAIN_SETS))}, or "
+                                 "n + 1 numbers > 0"))
+    form = Param("which of (1.51) or (1.50) is evaluated by 'euler' and 'taylor'",
+                 default="non-recursive", check=one_of(*FORMS))
+    discretization = Param("discretization of (1.50)-(1.51), see the module notes",
+                           default="eigenvalue", check=one_of(*DISCRETIZATIONS))
+
+    def setup(self) -> None:
+        lam = levant_gains.recursive_gains(self.order, self.gains)
         self.recursive_gains = lam
-        self.nonrecursive_gains = kappa
-        self.discretization = discretization
-        self.form = form
-        super().__init__(order=order, channel=channel, params=params,
-                         state_size=N_STATE_BLOCKS * N, Te=Te, L=L,
-                         gains=gains if isinstance(gains, str) else lam.tolist(),
-                         form=form, discretization=discretization)
+        self.nonrecursive_gains = levant_gains.recursive_to_nonrecursive(lam)
+        N = self.order + 1
+        # the error matrix's eigenvalue directions (the check that it is Hurwitz)
+        self._roots = (_hurwitz_roots(self.nonrecursive_gains)
+                       if self.discretization == "eigenvalue" else np.zeros(N, dtype=complex))
+        if not isinstance(self.gains, str):
+            self.settle(gains=tuple(lam.tolist()))
+
+    def pack(self) -> np.ndarray:
+        n = self.order
+        N = n + 1
+        lam, kappa, L = self.recursive_gains, self.nonrecursive_gains, self.L
+        idx = np.arange(N)
+        rec_scaled = np.array([lam[n - i] * L ** (1.0 / (n - i + 1)) for i in idx])
+        nonrec_scaled = kappa * L ** ((idx + 1.0) / N)
+        taylor = np.array([self.Te**j / math.factorial(j) for j in idx])
+        ackermann = ackermann_vector(n) if self.discretization == "eigenvalue" else np.zeros(N)
+        header = [self.channel, n, self.Te, L, DISCRETIZATIONS.index(self.discretization),
+                  FORMS.index(self.form)]
+        return np.concatenate([header, nonrec_scaled, rec_scaled, taylor, self._roots.real,
+                               self._roots.imag, ackermann])
+
+    def state_size(self) -> int:
+        return N_STATE_BLOCKS * (self.order + 1)

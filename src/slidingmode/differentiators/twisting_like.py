@@ -18,7 +18,7 @@ of ``n`` stages estimates ``F, F', ..., F^(n)``.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -27,6 +27,7 @@ from slidingmode.compiled import compiled
 from slidingmode.controllers.switching_gain import SG_STATE, TWISTING_LIKE, sign_triggered_step
 from slidingmode.differentiators.single_channel import Differentiator, copy_measurements
 from slidingmode.errors import ParameterError
+from slidingmode.params import Check, Param, reals
 from slidingmode.registry import register
 
 P_STAGES, P_TE = 1, 2
@@ -84,14 +85,13 @@ def twisting_like_reset(y0, p, st):
     st[XI1] = f0 if math.isfinite(f0) else 0.0
 
 
-def _per_stage(name: str, value: float | Sequence[float], stages: int) -> list[float]:
-    values = list(np.atleast_1d(np.asarray(value, dtype=np.float64)))
-    if len(values) == 1:
-        values = values * stages
-    if len(values) != stages:
-        raise ParameterError(f"{name} has {len(values)} values; order={stages} needs 1 or "
-                             f"{stages} (one per cascaded stage)")
-    return values
+def _one_or_per_stage(name: str, value: Any) -> float | tuple[float, ...]:
+    """One number for every stage, or a list of numbers, one per stage."""
+    return validation.real(name, value) if np.ndim(value) == 0 else reals(name, value)
+
+
+#: one number for every cascaded stage, or one per stage (checked against order in setup)
+PER_STAGE = Check(_one_or_per_stage, "one number, or a list of one per cascaded stage")
 
 
 @register("estimator", "twisting-like")
@@ -126,34 +126,39 @@ class TwistingLike(Differentiator):
     core = staticmethod(twisting_like_core)
     reset_core = staticmethod(twisting_like_reset)
 
-    def __init__(self, *, Te: float, L: float | Sequence[float] | None = None,
-                 K_m: float | Sequence[float] | None = None,
-                 gamma: float | Sequence[float] = 6.0, order: int = 1,
-                 channel: int = 0) -> None:
-        Te = validation.positive("Te", Te)
-        order = validation.integer("order", order, minimum=1)
-        channel = self.check_channel(channel)
-        if L is None:
-            raise ParameterError("L is required: a bound on |F''| (a_M of Theorem 4.2), > 0")
-        if K_m is None:
-            raise ParameterError("K_m is required: the small gain of the TWLC, "
-                                 "> L by Theorem 4.2")
-        Ls = [validation.positive(f"L[{s}]", v) for s, v in enumerate(_per_stage("L", L, order))]
+    L = Param("bound on the second derivative of each stage's input (a_M of Theorem 4.2): "
+              "|F''| for the first stage, |F'''| for the second", check=PER_STAGE)
+    K_m = Param("small gain of each stage's TWLC; Theorem 4.2 asks K_m > L", check=PER_STAGE)
+    gamma = Param("ratio of the large to the small gain of each stage's TWLC; Theorem 4.2 "
+                  "asks gamma > 3", default=6.0, check=PER_STAGE)
+
+    def setup(self) -> None:
+        Ls = [validation.positive(f"L[{s}]", v) for s, v in enumerate(self._per_stage("L"))]
         Ks = [validation.positive(f"K_m[{s}]", v)
-              for s, v in enumerate(_per_stage("K_m", K_m, order))]
+              for s, v in enumerate(self._per_stage("K_m"))]
         gs = [validation.greater(f"gamma[{s}]", v, 1.0, "the large gain must exceed the small")
-              for s, v in enumerate(_per_stage("gamma", gamma, order))]
-        for s in range(order):
+              for s, v in enumerate(self._per_stage("gamma"))]
+        for s in range(self.order):
             validation.sufficient(Ks[s] > Ls[s], f"K_m[{s}]={Ks[s]:g} should exceed "
                                   f"L[{s}]={Ls[s]:g} (Theorem 4.2)")
             validation.sufficient(gs[s] > 3.0, f"gamma[{s}]={gs[s]:g} should exceed 3 "
                                   "(Theorem 4.2, gamma > 2 + b_M/b_m)")
-        params = [channel, order, Te]
-        for s in range(order):
-            params += [Ks[s], gs[s], Ls[s]]
-        self.Te = Te
-        self.L = Ls
-        self.K_m = Ks
-        self.gamma = gs
-        super().__init__(order=order, channel=channel, params=params,
-                         state_size=order * STAGE_STATE, Te=Te, L=L, K_m=K_m, gamma=gamma)
+        self._stages = list(zip(Ks, gs, Ls, strict=True))
+
+    def _per_stage(self, name: str) -> list[float]:
+        """The value of ``name`` for each cascaded stage (one value serves every stage)."""
+        value = getattr(self, name)
+        values = list(value) if isinstance(value, tuple) else [value]
+        if len(values) == 1:
+            values *= self.order
+        if len(values) != self.order:
+            raise ParameterError(f"{name} has {len(values)} values; order={self.order} needs "
+                                 f"1 or {self.order} (one per cascaded stage)")
+        return values
+
+    def pack(self) -> list[float]:
+        return [self.channel, self.order, self.Te,
+                *(value for stage in self._stages for value in stage)]
+
+    def state_size(self) -> int:
+        return self.order * STAGE_STATE

@@ -7,13 +7,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from slidingmode import validation
 from slidingmode.block import as_params
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, anything, nonnegative, one_of, positive
 from slidingmode.plants.base import Plant
 from slidingmode.plants.end_stops import stop_acceleration, stop_projection
-from slidingmode.plants.pneumatic_flow import ServoValveFlow, chamber_mass_flow, flow_from
+from slidingmode.plants.pneumatic_flow import chamber_mass_flow, flow_from
 from slidingmode.registry import register
 
 # index of each parameter in Electropneumatic.params; the valve parameters follow
@@ -105,10 +105,16 @@ class Electropneumatic(Plant):
         Must stay below ``V0/S`` (75.6 mm) so that no chamber volume vanishes.
     flow : ServoValveFlow or dict, optional
         The servodistributor model (substitute for the polynomials of (9.3));
-        the defaults of :class:`ServoValveFlow` otherwise.
+        the defaults of :class:`ServoValveFlow` otherwise. ``config`` holds its
+        keyword arguments.
     outputs : {"measured", "full-state"}
         ``"measured"``: ``(y, p_P, p_N)``, the sensors of the bench;
         ``"full-state"``: ``(y, v, p_P, p_N)``.
+
+    Attributes
+    ----------
+    valve : ServoValveFlow
+        The servodistributor model built from ``flow``.
 
     Notes
     -----
@@ -123,40 +129,45 @@ class Electropneumatic(Plant):
     measure_core = staticmethod(electropneumatic_measure)
     project_core = staticmethod(electropneumatic_stop)
 
-    def __init__(self, *, M: float = 3.4, S: float = 0.0045, V0: float = 3.40e-4,
-                 r: float = 287.0, T: float = 293.0, k: float = 1.2, b_v: float = 50.0,
-                 F_amplitude: float = 500.0, F_frequency: float = 0.1, F_phase: float = 0.0,
-                 stroke: float = 0.072, flow: ServoValveFlow | dict[str, float] | None = None,
-                 outputs: str = "measured") -> None:
-        M = validation.positive("M", M)
-        S = validation.positive("S", S)
-        V0 = validation.positive("V0", V0)
-        r = validation.positive("r", r)
-        T = validation.positive("T", T)
-        k = validation.positive("k", k)
-        b_v = validation.nonnegative("b_v", b_v)
-        F_amplitude = validation.real("F_amplitude", F_amplitude)
-        F_frequency = validation.nonnegative("F_frequency", F_frequency)
-        F_phase = validation.real("F_phase", F_phase)
-        stroke = validation.positive("stroke", stroke)
-        if not stroke < V0 / S:
-            raise ParameterError(
-                f"stroke={stroke!r} must be < V0/S = {V0 / S:.6g} m, or a chamber volume "
-                "(9.2) vanishes at the end of stroke")
-        self.flow = flow_from(flow, "flow")
-        outputs = validation.choice("outputs", outputs, ("measured", "full-state"))
-        full = outputs == "full-state"
-        # position first: a single-channel differentiator reads channel 0 by default
-        self.output_names = ("y", "v", "p_P", "p_N") if full else ("y", "p_P", "p_N")
-        params = [M, S, V0, r, T, k, b_v, F_amplitude, F_frequency, F_phase, stroke,
-                  1.0 if full else 0.0, *self.flow.params]
-        super().__init__(params=params, M=M, S=S, V0=V0, r=r, T=T, k=k, b_v=b_v,
-                         F_amplitude=F_amplitude, F_frequency=F_frequency, F_phase=F_phase,
-                         stroke=stroke, flow=self.flow.config, outputs=outputs)
+    M = Param("load mass M (Table 9.1)", default=3.4, unit="kg", check=positive)
+    S = Param("piston area S (Table 9.1)", default=0.0045, unit="m^2", check=positive)
+    V0 = Param("half-cylinder volume V_0 of (9.2) (Table 9.1)", default=3.40e-4, unit="m^3",
+               check=positive)
+    r = Param("gas constant r of air (Table 9.1)", default=287.0, unit="J/(kg K)",
+              check=positive)
+    T = Param("air temperature T (Table 9.1)", default=293.0, unit="K", check=positive)
+    k = Param("polytropic constant k of (9.1) (Table 9.1)", default=1.2, check=positive)
+    b_v = Param("viscous friction b_v of (9.1) (Table 9.1)", default=50.0, unit="N s/m",
+                check=nonnegative)
+    F_amplitude = Param("amplitude F of the external force F sin(2 pi f t + phase) "
+                        "(Section 9.3)", default=500.0, unit="N")
+    F_frequency = Param("frequency f of the external force (Section 9.3)", default=0.1,
+                        unit="Hz", check=nonnegative)
+    F_phase = Param("phase of the external force", default=0.0, unit="rad")
+    stroke = Param("half stroke: the piston stops at |y| = stroke (Section 9.2); < V0/S",
+                   default=0.072, unit="m", check=positive)
+    flow = Param("servodistributor model, substitute for (9.3)", default=None,
+                 check=anything("a ServoValveFlow or its keyword arguments; None: its "
+                                "defaults"))
+    outputs = Param("measured outputs: 'measured' (y, p_P, p_N), the sensors of the bench, "
+                    "or 'full-state' (y, v, p_P, p_N)", default="measured",
+                    check=one_of("measured", "full-state"))
 
-    @property
-    def stroke(self) -> float:
-        return float(self.params[STROKE])
+    def setup(self) -> None:
+        if not self.stroke < self.V0 / self.S:
+            raise ParameterError(
+                f"stroke={self.stroke!r} must be < V0/S = {self.V0 / self.S:.6g} m, or a "
+                "chamber volume (9.2) vanishes at the end of stroke")
+        self.valve = flow_from(self.flow, "flow")
+        self.settle(flow=self.valve.config)
+        # position first: a single-channel differentiator reads channel 0 by default
+        self.output_names = (("y", "v", "p_P", "p_N") if self.outputs == "full-state"
+                             else ("y", "p_P", "p_N"))
+
+    def pack(self) -> list[float]:
+        return [self.M, self.S, self.V0, self.r, self.T, self.k, self.b_v, self.F_amplitude,
+                self.F_frequency, self.F_phase, self.stroke,
+                1.0 if self.outputs == "full-state" else 0.0, *self.valve.params]
 
     def external_force(self, t: float) -> float:
         """F_ext(t) in N."""

@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, nonnegative, positive, reals_of
 from slidingmode.plants.base import Plant
 from slidingmode.plants.end_stops import stop_acceleration, stop_projection
 from slidingmode.registry import register
@@ -110,37 +110,52 @@ class Helicopter3DOF(Plant):
     rhs_core = staticmethod(helicopter_rhs)
     project_core = staticmethod(helicopter_stops)
 
-    def __init__(self, *, K_F: float = 0.1188, g: float = 9.81, M_h: float = 1.426,
-                 M_w: float = 1.87, L_a: float = 0.660, L_w: float = 0.470,
-                 L_h: float = 0.178, J_eps: float = 1.0348, J_theta: float = 0.0451,
-                 J_psi: float = 1.0348, V_max: float = 24.0,
-                 eps_range: tuple[float, float] = (-27.5, 30.0),
-                 theta_range: tuple[float, float] = (-45.0, 45.0),
-                 friction: tuple[float, float, float] = (0.01, 0.002, 0.01),
-                 gust_start: float = 100.0, gust_duration: float = 10.0,
-                 gust_torque: tuple[float, float, float] = (0.0, 0.001, 0.02)) -> None:
-        named = {"K_F": K_F, "g": g, "M_h": M_h, "M_w": M_w, "L_a": L_a, "L_w": L_w,
-                 "L_h": L_h, "J_eps": J_eps, "J_theta": J_theta, "J_psi": J_psi,
-                 "V_max": V_max}
-        values = [validation.positive(k, v) for k, v in named.items()]
-        ranges = []
-        for name, (lo, hi) in (("eps_range", eps_range), ("theta_range", theta_range)):
-            lo = validation.real(f"{name}[0]", lo)
-            hi = validation.real(f"{name}[1]", hi)
+    K_F = Param("propeller force constant K_F of (10.1) (Table 10.1)", default=0.1188,
+                unit="N/V", check=positive)
+    g = Param("gravity g (Table 10.1)", default=9.81, unit="m/s^2", check=positive)
+    M_h = Param("mass of the helicopter body M_h (Table 10.1)", default=1.426, unit="kg",
+                check=positive)
+    M_w = Param("mass of the counterweight M_w (Table 10.1)", default=1.87, unit="kg",
+                check=positive)
+    L_a = Param("distance from the pivot to the body L_a (Table 10.1)", default=0.660,
+                unit="m", check=positive)
+    L_w = Param("distance from the pivot to the counterweight L_w (Table 10.1)",
+                default=0.470, unit="m", check=positive)
+    L_h = Param("distance from the pitch axis to each motor L_h (Table 10.1)", default=0.178,
+                unit="m", check=positive)
+    J_eps = Param("moment of inertia about the elevation axis J_eps (Table 10.1)",
+                  default=1.0348, unit="kg m^2", check=positive)
+    J_theta = Param("moment of inertia about the pitch axis J_theta (Table 10.1)",
+                    default=0.0451, unit="kg m^2", check=positive)
+    J_psi = Param("moment of inertia about the travel axis J_psi (Table 10.1)",
+                  default=1.0348, unit="kg m^2", check=positive)
+    V_max = Param("motor voltage saturation V_max (Table 10.1)", default=24.0, unit="V",
+                  check=positive)
+    eps_range = Param("elevation range (lo, hi), -90 < lo < 0 < hi < 90 (Section 10.2)",
+                      default=(-27.5, 30.0), unit="deg", check=reals_of(length=2))
+    theta_range = Param("pitch range (lo, hi), -90 < lo < 0 < hi < 90 (Section 10.2)",
+                        default=(-45.0, 45.0), unit="deg", check=reals_of(length=2))
+    friction = Param("viscous joint friction on (epsilon, theta, psi), neglected by (10.2)",
+                     default=(0.01, 0.002, 0.01), unit="N m s/rad",
+                     check=reals_of(nonnegative, length=3))
+    gust_start = Param("start of the wind gust of Section 10.5", default=100.0, unit="s")
+    gust_duration = Param("duration of the wind gust of Section 10.5", default=10.0, unit="s",
+                          check=positive)
+    gust_torque = Param("peak gust torques on (epsilon, theta, psi) (Section 10.5)",
+                        default=(0.0, 0.001, 0.02), unit="N m", check=reals_of(length=3))
+
+    def setup(self) -> None:
+        for name in ("eps_range", "theta_range"):
+            lo, hi = getattr(self, name)
             if not -90.0 < lo < 0.0 < hi < 90.0:
                 raise ParameterError(f"{name}=({lo!r}, {hi!r}) must satisfy -90 < lo < 0 < "
                                      "hi < 90 degrees")
-            ranges += [math.radians(lo), math.radians(hi)]
-        friction = [validation.nonnegative(f"friction[{i}]", c)
-                    for i, c in enumerate(_triple("friction", friction))]
-        gust = [validation.real(f"gust_torque[{i}]", a)
-                for i, a in enumerate(_triple("gust_torque", gust_torque))]
-        gust_start = validation.real("gust_start", gust_start)
-        gust_duration = validation.positive("gust_duration", gust_duration)
-        super().__init__(params=[*values, *ranges, *friction, gust_start, gust_duration, *gust],
-                         **named, eps_range=tuple(eps_range), theta_range=tuple(theta_range),
-                         friction=tuple(friction), gust_start=gust_start,
-                         gust_duration=gust_duration, gust_torque=tuple(gust))
+
+    def pack(self) -> list[float]:
+        ranges = [math.radians(a) for a in (*self.eps_range, *self.theta_range)]
+        return [self.K_F, self.g, self.M_h, self.M_w, self.L_a, self.L_w, self.L_h,
+                self.J_eps, self.J_theta, self.J_psi, self.V_max, *ranges, *self.friction,
+                self.gust_start, self.gust_duration, *self.gust_torque]
 
     @property
     def G(self) -> float:
@@ -152,8 +167,7 @@ class Helicopter3DOF(Plant):
 
         ``L_a u1 = -G cos(eps)`` and ``u1 = 2 K_F V`` by (10.1), (10.3).
         """
-        p = self.params
-        return float(-self.G * math.cos(eps) / (2.0 * p[K_F] * p[L_A]))
+        return float(-self.G * math.cos(eps) / (2.0 * self.K_F * self.L_a))
 
     def angle_range(self, angle: str) -> tuple[float, float]:
         """(lo, hi) in rad of ``"epsilon"`` or ``"theta"``."""
@@ -167,9 +181,3 @@ class Helicopter3DOF(Plant):
         """The gust profile in [0, 1] at time ``t``."""
         return float(gust_profile(float(t), self.params))
 
-
-def _triple(name: str, values: tuple[float, float, float]) -> tuple[float, float, float]:
-    values = tuple(values)
-    if len(values) != 3:
-        raise ParameterError(f"{name}={values!r} must have 3 values (epsilon, theta, psi)")
-    return values  # type: ignore[return-value]

@@ -7,10 +7,11 @@ from typing import ClassVar
 
 from slidingmode import validation
 from slidingmode.compiled import compiled
+from slidingmode.params import Param, nonnegative, positive
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
-# index of each parameter in Pendulum.params
+# index of each parameter in Pendulum.params: the declaration order (Block.pack)
 MASS, GRAVITY, R_MEAN, R_SIN, R_SIN_OMEGA, R_COS, R_COS_OMEGA = range(7)
 
 
@@ -54,20 +55,20 @@ class Pendulum(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("x1", "x2")
     rhs_core = staticmethod(pendulum_rhs)
 
-    def __init__(self, *, m: float = 1.0, g: float = 9.81, R_mean: float = 1.0,
-                 R_sin: float = 0.01, R_sin_omega: float = 8.0, R_cos: float = 0.02,
-                 R_cos_omega: float = 4.0) -> None:
-        m = validation.positive("m", m)
-        g = validation.nonnegative("g", g)
-        R_sin = validation.real("R_sin", R_sin)
-        R_cos = validation.real("R_cos", R_cos)
-        R_mean = validation.greater("R_mean", R_mean, abs(R_sin) + abs(R_cos),
-                                    "the rod length R(t) must stay positive")
-        R_sin_omega = validation.real("R_sin_omega", R_sin_omega)
-        R_cos_omega = validation.real("R_cos_omega", R_cos_omega)
-        super().__init__(params=(m, g, R_mean, R_sin, R_sin_omega, R_cos, R_cos_omega),
-                         m=m, g=g, R_mean=R_mean, R_sin=R_sin, R_sin_omega=R_sin_omega,
-                         R_cos=R_cos, R_cos_omega=R_cos_omega)
+    m = Param("load mass m (1 kg, Section 5.2.1)", default=1.0, unit="kg", check=positive)
+    g = Param("gravity g (9.81, Section 5.2.1)", default=9.81, unit="m/s^2", check=nonnegative)
+    R_mean = Param("mean rod length R_0 of R(t) (1 m); R_0 > |R_sin| + |R_cos| keeps R > 0",
+                   default=1.0, unit="m")
+    R_sin = Param("amplitude of the sine term of R(t) (0.01 m)", default=0.01, unit="m")
+    R_sin_omega = Param("pulsation of the sine term of R(t) (8 rad/s)", default=8.0,
+                        unit="rad/s")
+    R_cos = Param("amplitude of the cosine term of R(t) (0.02 m)", default=0.02, unit="m")
+    R_cos_omega = Param("pulsation of the cosine term of R(t) (4 rad/s)", default=4.0,
+                        unit="rad/s")
+
+    def setup(self) -> None:
+        validation.greater("R_mean", self.R_mean, abs(self.R_sin) + abs(self.R_cos),
+                           "the rod length R(t) must stay positive")
 
     def rod_length(self, t: float) -> tuple[float, float]:
         """``(R(t), R'(t))`` in m and m/s."""
@@ -78,5 +79,4 @@ class Pendulum(Plant):
         """Mechanical energy ``m R^2 x2^2 / 2 + m g R (1 - cos x1)`` (J), constant for
         a fixed ``R`` without torque."""
         R, _ = self.rod_length(t)
-        m, g = self.params[MASS], self.params[GRAVITY]
-        return float(0.5 * m * R * R * x2 * x2 + m * g * R * (1.0 - math.cos(x1)))
+        return float(0.5 * self.m * R * R * x2 * x2 + self.m * self.g * R * (1.0 - math.cos(x1)))

@@ -9,8 +9,13 @@ from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.numerics import sign
+from slidingmode.params import Check, Param
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
+
+#: a finite time, or inf for "never"
+finite_or_never = Check(lambda name, v: v if v == math.inf else validation.real(name, v),
+                        "finite real, or inf for never")
 
 
 @compiled
@@ -49,26 +54,26 @@ class UncertainDoubleIntegrator(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("z1", "z2")
     rhs_core = staticmethod(uncertain_double_integrator_rhs)
 
-    def __init__(self, *, A: float = 6.0, A_sign: float = 0.5, omega: float = 10.0,
-                 b0: float = 1.0, b1: float = 0.1, omega_b: float = 40.0,
-                 scale_after: float = 1.0, t_change: float = math.inf) -> None:
-        A, A_sign, omega = (validation.real(n, v) for n, v in
-                            (("A", A), ("A_sign", A_sign), ("omega", omega)))
-        b1, omega_b = validation.real("b1", b1), validation.real("omega_b", omega_b)
-        b0 = validation.greater("b0", b0, abs(b1), "b(t) = b0 + b1 sin(omega_b t) must stay > 0")
-        scale_after = validation.real("scale_after", scale_after)
-        if t_change != math.inf:
-            t_change = validation.real("t_change", t_change)
-        super().__init__(params=(A, A_sign, omega, b0, b1, omega_b, scale_after, t_change),
-                         A=A, A_sign=A_sign, omega=omega, b0=b0, b1=b1, omega_b=omega_b,
-                         scale_after=scale_after, t_change=t_change)
+    A = Param("amplitude A of the sine part of a(t) (7.29)", default=6.0)
+    A_sign = Param("amplitude of the sign(sin(omega t)) part of a(t) (7.29)", default=0.5)
+    omega = Param("pulsation omega of a(t) (7.29)", default=10.0, unit="rad/s")
+    b0 = Param("mean b0 of the control gain b(t) (7.29); b0 > |b1| keeps b > 0 (2.5)",
+               default=1.0)
+    b1 = Param("amplitude b1 of the control gain's sine (7.29)", default=0.1)
+    omega_b = Param("pulsation of the control gain's sine (7.29)", default=40.0, unit="rad/s")
+    scale_after = Param("factor on a(t) from t_change on", default=1.0)
+    t_change = Param("time from which a(t) is scaled by scale_after; inf: never",
+                     default=math.inf, unit="s", check=finite_or_never)
+
+    def setup(self) -> None:
+        validation.greater("b0", self.b0, abs(self.b1),
+                           "b(t) = b0 + b1 sin(omega_b t) must stay > 0")
 
     def bounds(self) -> Bounds:
         """Bounds (7.4) over all time: ``a_M``, ``b_m``, ``b_M``."""
-        p = self.params
-        scale = max(1.0, abs(p[6])) if math.isfinite(p[7]) else 1.0
-        return Bounds(a_M=(abs(p[0]) + abs(p[1])) * scale, b_m=p[3] - abs(p[4]),
-                      b_M=p[3] + abs(p[4]))
+        scale = max(1.0, abs(self.scale_after)) if math.isfinite(self.t_change) else 1.0
+        return Bounds(a_M=(abs(self.A) + abs(self.A_sign)) * scale,
+                      b_m=self.b0 - abs(self.b1), b_M=self.b0 + abs(self.b1))
 
 
 @compiled
@@ -95,17 +100,18 @@ class TripleIntegrator(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("z1", "z2", "z3")
     rhs_core = staticmethod(triple_integrator_rhs)
 
-    def __init__(self, *, b0: float = 2.0, b1: float = 1.0, A: float = 20.0,
-                 omega: float = 1.0) -> None:
-        b1 = validation.real("b1", b1)
-        b0 = validation.greater("b0", b0, abs(b1), "b = b1 sin(z1) + b0 must stay > 0")
-        A, omega = validation.real("A", A), validation.real("omega", omega)
-        super().__init__(params=(b0, b1, A, omega), b0=b0, b1=b1, A=A, omega=omega)
+    b0 = Param("constant part b0 of the control gain b = b1 sin(z1) + b0 (2 in (8.53)); "
+               "b0 > |b1|", default=2.0)
+    b1 = Param("amplitude b1 of the control gain's sin(z1) term (1 in (8.53))", default=1.0)
+    A = Param("perturbation amplitude A (20 in (8.53))", default=20.0)
+    omega = Param("perturbation pulsation omega (1 in (8.53))", default=1.0, unit="rad/s")
+
+    def setup(self) -> None:
+        validation.greater("b0", self.b0, abs(self.b1), "b = b1 sin(z1) + b0 must stay > 0")
 
     def bounds(self) -> Bounds:
         """Bounds (8.4): ``a_M = |A|``, ``b_m = b0 - |b1|``, ``b_M = b0 + |b1|``."""
-        b0, b1, A, _ = self.params
-        return Bounds(a_M=abs(A), b_m=b0 - abs(b1), b_M=b0 + abs(b1))
+        return Bounds(a_M=abs(self.A), b_m=self.b0 - abs(self.b1), b_M=self.b0 + abs(self.b1))
 
 
 @compiled
@@ -125,10 +131,11 @@ class PerturbedIntegrator(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("x",)
     rhs_core = staticmethod(perturbed_integrator_rhs)
 
-    def __init__(self, *, A: float = 1.0, omega: float = 2.0, c: float = 0.5) -> None:
-        A, omega, c = (validation.real(n, v) for n, v in (("A", A), ("omega", omega), ("c", c)))
-        super().__init__(params=(A, omega, c), A=A, omega=omega, c=c)
+    A = Param("amplitude A of the uncertain term phi = A sin(omega t) + c (10.15)",
+              default=1.0)
+    omega = Param("pulsation omega of phi (10.15)", default=2.0, unit="rad/s")
+    c = Param("constant part c of phi (10.15)", default=0.5)
 
     def bounds(self) -> Bounds:
         """``dphi_M = |A omega|`` (Assumption 10.4.2)."""
-        return Bounds(dphi_M=abs(self.params[0] * self.params[1]))
+        return Bounds(dphi_M=abs(self.A * self.omega))

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, nonnegative, positive
 from slidingmode.references.base import Reference
 from slidingmode.registry import register
 
@@ -15,7 +15,8 @@ from slidingmode.registry import register
 def benchmark_reference_core(t, p, r):
     """(9.5): A cos(omega_1 t) up to t_1, 0 until t_2, A cos(omega_2 t) after.
 
-    params: ``(A, omega_1, omega_2, t_1, t_2)``; derivatives exact between the jumps.
+    params: ``(A, omega_1, omega_2, t_1, t_2)``, the declaration order (Block.pack);
+    derivatives exact between the jumps.
     """
     A = p[0]
     if t <= p[3]:
@@ -58,14 +59,14 @@ class ElectropneumaticBenchmark(Reference):
 
     core = staticmethod(benchmark_reference_core)
 
-    def __init__(self, *, amplitude: float = 0.04, omega_1: float = 0.2 * math.pi,
-                 omega_2: float = 0.4 * math.pi, t_1: float = 20.0, t_2: float = 30.0) -> None:
-        amplitude = validation.real("amplitude", amplitude)
-        omega_1 = validation.positive("omega_1", omega_1)
-        omega_2 = validation.positive("omega_2", omega_2)
-        t_1 = validation.nonnegative("t_1", t_1)
-        t_2 = validation.real("t_2", t_2)
-        if t_2 < t_1:
-            raise ParameterError(f"t_2={t_2!r} must be >= t_1={t_1!r}")
-        super().__init__(params=(amplitude, omega_1, omega_2, t_1, t_2), amplitude=amplitude,
-                         omega_1=omega_1, omega_2=omega_2, t_1=t_1, t_2=t_2)
+    amplitude = Param("amplitude A of (9.5)", default=0.04, unit="m")
+    omega_1 = Param("pulsation of the slow wave of (9.5)", default=0.2 * math.pi,
+                    unit="rad/s", check=positive)
+    omega_2 = Param("pulsation of the fast wave of (9.5)", default=0.4 * math.pi,
+                    unit="rad/s", check=positive)
+    t_1 = Param("end of the slow wave (9.5)", default=20.0, unit="s", check=nonnegative)
+    t_2 = Param("start of the fast wave (9.5), >= t_1", default=30.0, unit="s")
+
+    def setup(self) -> None:
+        if self.t_2 < self.t_1:
+            raise ParameterError(f"t_2={self.t_2!r} must be >= t_1={self.t_1!r}")

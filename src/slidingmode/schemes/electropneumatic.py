@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.block import as_params
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, anything, one_of, positive
 from slidingmode.plants.electropneumatic import (
     AREA,
     FLOW,
@@ -142,28 +142,39 @@ def _channel(estimates: tuple[str, ...], candidates: tuple[str, ...], what: str)
                          f"{', '.join(estimates)} (expected one of {', '.join(candidates)})")
 
 
-class ElectropneumaticScheme(Scheme):
-    """Shared part of the two position schemes: the nominal model and the channel lookup."""
+class ElectropneumaticScheme(Scheme, abstract=True):
+    """Shared part of the two position schemes: the nominal model and the channel lookup.
+
+    Attributes
+    ----------
+    nominal_model : Electropneumatic
+        The model built from ``nominal`` (``config`` holds its keyword arguments).
+    """
 
     order: ClassVar[int] = 2
+    lam: float  # lambda of (9.7): a parameter of the RD2 scheme, 0 in the RD3 one
     sliding_core = staticmethod(pneumatic_sliding)
     actuate_core = staticmethod(pneumatic_equivalent_control)
 
-    def __init__(self, *, lam: float, nominal: Electropneumatic | dict | None,
-                 acceleration: str, phi_min: float) -> None:
-        nominal = nominal_plant(Electropneumatic, nominal)
-        self.lam = lam
-        self.nominal = nominal
-        self.acceleration = validation.choice("acceleration", acceleration,
-                                              ("model", "estimate"))
-        self.phi_min = validation.positive("phi_min", phi_min)
-        lam_config = {"lam": lam} if self.order == 2 else {}
-        super().__init__(params=self._params((0, 1, 2, 3, -1)), **lam_config,
-                         nominal=dict(nominal.config), acceleration=acceleration,
-                         phi_min=phi_min)
+    nominal = Param("model of the equivalent control (Psi_Nom, Phi_Nom of (9.10))",
+                    default=None, check=anything("an Electropneumatic or its keyword "
+                                                 "arguments; None: its defaults"))
+    acceleration = Param("source of v' in sigma': the nominal model, or an estimate channel",
+                         default="model", check=one_of("model", "estimate"))
+    phi_min = Param("floor on Phi_Nom, reached only with both chambers at their pressure "
+                    "bounds", default=10.0, unit="1/(s^2 V)", check=positive)
+
+    def setup(self) -> None:
+        self.nominal_model = nominal_plant(Electropneumatic, self.nominal)
+        self.settle(nominal=dict(self.nominal_model.config))
+
+    def pack(self) -> list[float]:
+        # the channels in z are known only once bound to the loop (bind)
+        return self._params((0, 1, 2, 3, -1))
 
     def _params(self, channels: tuple[int, ...]) -> list[float]:
-        return [self.lam, float(self.order), *channels, self.phi_min, *self.nominal.params]
+        return [self.lam, float(self.order), *channels, self.phi_min,
+                *self.nominal_model.params]
 
     def bind(self, estimates: tuple[str, ...], needs: int, n_controls: int,
              plant_inputs: tuple[str, ...]) -> tuple[str, ...]:
@@ -215,10 +226,8 @@ class ElectropneumaticRD2(ElectropneumaticScheme):
 
     order: ClassVar[int] = 2
 
-    def __init__(self, *, lam: float = 40.0, nominal: Electropneumatic | dict | None = None,
-                 acceleration: str = "model", phi_min: float = 10.0) -> None:
-        super().__init__(lam=validation.positive("lam", lam), nominal=nominal,
-                         acceleration=acceleration, phi_min=phi_min)
+    lam = Param("lambda of (9.7); 40 in Tables 9.2 and 9.4", default=40.0, unit="1/s",
+                check=positive)
 
 
 @register("scheme", "electropneumatic-rd3")
@@ -236,7 +245,4 @@ class ElectropneumaticRD3(ElectropneumaticScheme):
     """
 
     order: ClassVar[int] = 3
-
-    def __init__(self, *, nominal: Electropneumatic | dict | None = None,
-                 acceleration: str = "model", phi_min: float = 10.0) -> None:
-        super().__init__(lam=0.0, nominal=nominal, acceleration=acceleration, phi_min=phi_min)
+    lam: ClassVar[float] = 0.0  # (9.17) is (9.9) with lambda = 0

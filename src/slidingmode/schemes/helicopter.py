@@ -25,11 +25,12 @@ from __future__ import annotations
 
 import math
 
-from slidingmode import registry, validation
+from slidingmode import registry
 from slidingmode.block import as_params
 from slidingmode.compiled import compiled
 from slidingmode.controllers.multi_loop import MultiLoop
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, anything, positive, reals_of
 from slidingmode.plants import helicopter as heli
 from slidingmode.plants.helicopter import Helicopter3DOF
 from slidingmode.registry import register
@@ -156,47 +157,59 @@ class HelicopterScheme(Scheme):
         theta_d): with the Table 10.2 gains, 4 rad/s makes the travel loop
         oscillate, 10 (the default) tracks; 20 lets the sampled-control
         ripple of theta_d'' through to a pitch loop as slow as Table 10.2's.
+
+    Attributes
+    ----------
+    nominal_model : Helicopter3DOF
+        The model built from ``nominal`` (``config`` holds its keyword arguments).
     """
 
     sliding_core = staticmethod(helicopter_sliding)
     actuate_core = staticmethod(helicopter_decoupling)
 
-    def __init__(self, *, nominal: Helicopter3DOF | dict | None = None,
-                 lam: tuple[float, float, float] = (2.0, 3.0, 1.0),
-                 travel_amplitude: float = 30.0, travel_period: float = 20.0,
-                 elevation_amplitude: float = 10.0, elevation_offset: float = 0.0,
-                 omega_f: float = 10.0) -> None:
-        nominal = nominal_plant(Helicopter3DOF, nominal)
-        lam = tuple(lam)
-        if len(lam) != 3:
-            raise ParameterError(f"lam={lam!r} must have 3 values (psi, epsilon, theta)")
-        lams = [validation.positive(f"lam[{i}]", v) for i, v in enumerate(lam)]
-        travel_amplitude = validation.real("travel_amplitude", travel_amplitude)
-        travel_period = validation.positive("travel_period", travel_period)
-        elevation_amplitude = validation.real("elevation_amplitude", elevation_amplitude)
-        elevation_offset = validation.real("elevation_offset", elevation_offset)
-        lo, hi = (math.degrees(a) for a in nominal.angle_range("epsilon"))
-        if not lo < elevation_offset - abs(elevation_amplitude) <= (
-                elevation_offset + abs(elevation_amplitude)) < hi:
+    nominal = Param("model of the decoupling (Table 10.1)", default=None,
+                    check=anything("a Helicopter3DOF or its keyword arguments; None: its "
+                                   "defaults"))
+    lam = Param("lambda of (10.31) for (psi, epsilon, theta); Table 10.2: (2, 3, 1)",
+                default=(2.0, 3.0, 1.0), unit="1/s", check=reals_of(positive, length=3))
+    travel_amplitude = Param("amplitude of psi_d = A sin(2 pi t / travel_period)",
+                             default=30.0, unit="deg")
+    travel_period = Param("period of psi_d", default=20.0, unit="s", check=positive)
+    elevation_amplitude = Param("amplitude of eps_d = offset + A sin(pi t / travel_period)",
+                                default=10.0, unit="deg")
+    elevation_offset = Param("offset of eps_d", default=0.0, unit="deg")
+    omega_f = Param("pulsation of the filter giving theta_d and its derivatives",
+                    default=10.0, unit="rad/s", check=positive)
+
+    def setup(self) -> None:
+        self.nominal_model = nominal_plant(Helicopter3DOF, self.nominal)
+        self.settle(nominal=dict(self.nominal_model.config))
+        lo, hi = (math.degrees(a) for a in self.nominal_model.angle_range("epsilon"))
+        low = self.elevation_offset - abs(self.elevation_amplitude)
+        high = self.elevation_offset + abs(self.elevation_amplitude)
+        if not lo < low <= high < hi:
             raise ParameterError(
-                f"elevation_offset +- elevation_amplitude = {elevation_offset!r} +- "
-                f"{elevation_amplitude!r} deg must lie inside the elevation range "
+                f"elevation_offset +- elevation_amplitude = {self.elevation_offset!r} +- "
+                f"{self.elevation_amplitude!r} deg must lie inside the elevation range "
                 f"({lo:g}, {hi:g}) deg (Section 10.2)")
-        omega_f = validation.positive("omega_f", omega_f)
+
+    def pack(self) -> list[float]:
+        # the channels in z (Z_INDEX on) are known only once bound to the loop (bind)
+        nominal = self.nominal_model
         np_ = nominal.params
-        omega = 2.0 * math.pi / travel_period
-        self._params = [
+        omega = 2.0 * math.pi / self.travel_period
+        return [
             np_[heli.J_PSI], np_[heli.J_EPS], np_[heli.J_THETA], np_[heli.L_A], np_[heli.L_H],
             nominal.G, np_[heli.K_F],
-            math.radians(travel_amplitude), omega, 0.0,
-            math.radians(elevation_amplitude), 0.5 * omega, math.radians(elevation_offset),
-            *lams, omega_f, *nominal.angle_range("theta"), np_[heli.V_MAX],
+            math.radians(self.travel_amplitude), omega, 0.0,
+            math.radians(self.elevation_amplitude), 0.5 * omega,
+            math.radians(self.elevation_offset),
+            *self.lam, self.omega_f, *nominal.angle_range("theta"), np_[heli.V_MAX],
             *range(6)]
-        super().__init__(params=self._params, state0=[0.0] * N_STATE,
-                         nominal=dict(nominal.config), lam=tuple(lams),
-                         travel_amplitude=travel_amplitude, travel_period=travel_period,
-                         elevation_amplitude=elevation_amplitude,
-                         elevation_offset=elevation_offset, omega_f=omega_f)
+
+    def initial_state(self) -> list[float]:
+        """The theta_d filter at rest on theta_d = 0."""
+        return [0.0] * N_STATE
 
     def bind(self, estimates: tuple[str, ...], needs: int, n_controls: int,
              plant_inputs: tuple[str, ...]) -> tuple[str, ...]:
@@ -210,7 +223,7 @@ class HelicopterScheme(Scheme):
                 f"(needs 3, 3 outputs); got needs {needs}, {n_controls} output(s)")
         if len(plant_inputs) != 2:
             raise ParameterError(f"the plant must take (V_f, V_b); it has {plant_inputs}")
-        params = list(self._params)
+        params = self.pack()
         params[Z_INDEX:Z_INDEX + 6] = [estimates.index(n) for n in STATES]
         self.params = as_params(params)
         self.sliding_names = ("sigma_psi", "sigma_epsilon", "sigma_theta", "theta_d")
@@ -218,7 +231,7 @@ class HelicopterScheme(Scheme):
 
     def desired(self, t: float) -> tuple[float, float]:
         """(psi_d(t), eps_d(t)) in rad."""
-        d = turned_eight(float(t), as_params(self._params))
+        d = turned_eight(float(t), self.params)
         return float(d[0]), float(d[3])
 
 

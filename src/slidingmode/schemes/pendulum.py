@@ -9,10 +9,10 @@ import numpy as np
 from slidingmode import validation
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.errors import ParameterError
-from slidingmode.plants.pendulum import GRAVITY, MASS, Pendulum
+from slidingmode.plants.pendulum import Pendulum
 from slidingmode.references import Sines
 from slidingmode.registry import register
-from slidingmode.schemes.base import LinearScheme
+from slidingmode.schemes.base import LinearScheme, Scheme, direct_input, linear_sliding
 
 TE = 1.0e-3  # s, Section 5.2.2 (and 1e-4 in Figure 5.8)
 DT = 1.0e-5  # s, integration step of Section 5.2.2
@@ -47,14 +47,13 @@ def sliding_bounds(plant: Pendulum | None = None, reference: Sines | None = None
         R[i] = Ri
         ratio[i] = Ri_dot / Ri
         xc_ddot[i] = reference(ti)[2]
-    m, g = plant.params[MASS], plant.params[GRAVITY]
-    a_M = 2.0 * x2_max * np.abs(ratio).max() + g / R.min() + np.abs(xc_ddot).max()
-    return Bounds(a_M=float(a_M), b_m=float(1.0 / (m * R.max() ** 2)),
-                  b_M=float(1.0 / (m * R.min() ** 2)))
+    a_M = 2.0 * x2_max * np.abs(ratio).max() + plant.g / R.min() + np.abs(xc_ddot).max()
+    return Bounds(a_M=float(a_M), b_m=float(1.0 / (plant.m * R.max() ** 2)),
+                  b_M=float(1.0 / (plant.m * R.min() ** 2)))
 
 
 @register("scheme", "pendulum")
-class PendulumScheme(LinearScheme):
+class PendulumScheme(Scheme):
     """sigma = x1 - x_c (Section 5.2.2), with sigma' = x2 - x_c' for the twisting control.
 
     The controller drives the torque directly (w = u): sigma'' = a + b u with a
@@ -63,8 +62,9 @@ class PendulumScheme(LinearScheme):
     ``x1_d0``) and, when the controller reads sigma', its velocity estimate.
     """
 
-    def __init__(self) -> None:
-        super().__init__(C=[[1.0, 0.0], [0.0, 1.0]])
+    sliding_core = staticmethod(linear_sliding)
+    actuate_core = staticmethod(direct_input)
+    pack = LinearScheme.pack
 
     def bind(self, estimates: tuple[str, ...], needs: int, n_controls: int,
              plant_inputs: tuple[str, ...]) -> tuple[str, ...]:
@@ -79,5 +79,8 @@ class PendulumScheme(LinearScheme):
         if needs == 2 and len(estimates) < 2:
             raise ParameterError("the controller reads sigma' but the estimator gives no "
                                  "velocity estimate after x1")
-        self.C = np.eye(needs, len(estimates))
-        return super().bind(estimates, needs, n_controls, plant_inputs)
+        # s_i = e_i, i < needs: the linear scheme's default surface, (sigma, sigma')
+        linear = LinearScheme()
+        self.sliding_names = linear.bind(estimates, needs, n_controls, plant_inputs)
+        self.params = linear.params
+        return self.sliding_names
