@@ -33,7 +33,7 @@ import numpy as np
 from numba.core.registry import CPUDispatcher
 
 from slidingmode.errors import BlockError, ParameterError
-from slidingmode.params import Param, to_json
+from slidingmode.params import RESERVED, Param, to_json
 
 
 def as_params(values: Any) -> np.ndarray:
@@ -98,6 +98,10 @@ class Block:
         declared: dict[str, Param] = {}
         for klass in reversed(cls.__mro__):
             declared.update({n: v for n, v in vars(klass).items() if isinstance(v, Param)})
+        clash = sorted(set(declared) & RESERVED)
+        if clash:
+            raise BlockError(f"{cls.__qualname__}.{clash[0]}: a parameter cannot be named "
+                             f"{clash[0]!r} (reserved: {', '.join(sorted(RESERVED))})")
         cls.parameters = MappingProxyType(declared)
         cls.abstract = abstract
         cls.__signature__ = inspect.Signature([  # type: ignore[attr-defined]

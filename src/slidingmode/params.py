@@ -161,9 +161,6 @@ class Param:
         self.name = ""
 
     def __set_name__(self, owner: type, name: str) -> None:
-        if name in RESERVED:
-            raise TypeError(f"{owner.__name__}.{name}: a parameter cannot be named {name!r} "
-                            f"(reserved: {', '.join(sorted(RESERVED))})")
         self.name = name
 
     def __get__(self, obj: Any, owner: type | None = None) -> Any:
