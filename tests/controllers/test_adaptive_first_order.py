@@ -12,6 +12,7 @@ from slidingmode import simulate
 from slidingmode.controllers.adaptive_first_order import AdaptiveFirstOrderSMC
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param
 from slidingmode.plants.base import Plant
 
 T_STEP = 10.0
@@ -30,8 +31,11 @@ class SteppedPerturbation(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("sigma",)
     rhs_core = staticmethod(stepped_perturbation_rhs)
 
-    def __init__(self, D1: float, D2: float) -> None:
-        super().__init__(params=(D1, D2, T_STEP), D1=D1, D2=D2)
+    D1 = Param("perturbation bound D before T_STEP")
+    D2 = Param("perturbation bound D from T_STEP on")
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.D1, self.D2, T_STEP)
 
 
 def test_discrete_update_by_hand() -> None:

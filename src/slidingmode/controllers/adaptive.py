@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
@@ -23,16 +22,17 @@ from slidingmode.controllers.switching_gain import (
     STARTED,
     TWISTING_LIKE,
     apply_switching_gain,
-    bounds_or_none,
     detect_sign_change,
     gain_conditions,
+    large_gain_ratio,
     plan_large_gain,
+    resolve_bounds,
     sign_triggered_step,
-    validated_gains,
 )
-from slidingmode.controllers.tuning import Bounds, Condition
+from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
+from slidingmode.params import Param, nonnegative, positive
 from slidingmode.registry import register
 
 GAIN = SG_STATE  # state index of the adapted gain K_m (K_m^i for adaptive TWLC)
@@ -90,16 +90,21 @@ class AdaptiveSecondOrderOutputFeedback(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("K", "large", "K_m")
     core = staticmethod(adaptive_smofc_core)
 
-    def __init__(self, *, Te: float, K_m0: float, gamma: float, Gamma: float,
-                 beta: float) -> None:
-        K_m0, gamma = validated_gains("K_m0", K_m0, gamma)
-        Gamma = validation.positive("Gamma", Gamma)
-        beta = validation.positive("beta", beta)
-        self.K_m0, self.gamma, self.Gamma, self.beta = K_m0, gamma, Gamma, beta
-        super().__init__(Te=Te, params=(K_m0, gamma, Gamma, beta, Te),
-                         state0=(0.0,) * SG_STATE + (K_m0,), K_m0=K_m0, gamma=gamma,
-                         Gamma=Gamma, beta=beta)
-        tuning.warn_unmet(self.conditions(Bounds()), stacklevel=3)
+    K_m0 = Param("initial small gain K_m(0) of (7.5)-(7.9)", check=positive)
+    gamma = Param("ratio gamma of the large gain to the small one (7.6); Theorem 7.1 asks "
+                  "gamma > 1", check=large_gain_ratio)
+    Gamma = Param("adaptation rate Gamma of (7.9)", unit="1/s", check=positive)
+    beta = Param("detection threshold beta of (7.9), in samples; Theorem 7.1 asks beta > 1, "
+                 "not an integer", check=positive)
+
+    def setup(self) -> None:
+        tuning.warn_unmet(self.conditions(Bounds()), stacklevel=SETUP_STACKLEVEL + 1)
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.K_m0, self.gamma, self.Gamma, self.beta, self.Te)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (0.0,) * SG_STATE + (self.K_m0,)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 7.1: ``beta > 1`` and ``beta`` not an integer (no bound is needed)."""
@@ -176,25 +181,33 @@ class AdaptiveTwistingLike(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("K", "large", "tau", "K_m")
     core = staticmethod(adaptive_twisting_like_core)
 
-    def __init__(self, *, Te: float, K_m0: float, gamma: float, Gamma: float, beta: float,
-                 epsilon: float, K_max: float, a_M: float, b_m: float,
-                 b_M: float | None = None) -> None:
-        K_max = validation.positive("K_max", K_max)
-        K_m0, gamma = validated_gains("K_m0", K_m0, gamma)
-        if K_m0 > K_max:
-            raise ParameterError(f"K_m0={K_m0!r} must be <= K_max={K_max!r} (7.25)")
-        Gamma = validation.positive("Gamma", Gamma)
-        beta = validation.positive("beta", beta)
-        epsilon = validation.positive("epsilon", epsilon)
-        bounds = bounds_or_none(a_M, b_m, b_M)
-        self.K_m0, self.gamma, self.Gamma, self.beta = K_m0, gamma, Gamma, beta
-        self.epsilon, self.K_max, self.bounds = epsilon, K_max, bounds
-        super().__init__(Te=Te, params=(K_m0, gamma, Gamma, beta, epsilon, K_max, Te,
-                                        bounds.a_M, bounds.b_m, bounds.b_M),
-                         state0=(0.0,) * SG_STATE + (K_m0,), K_m0=K_m0, gamma=gamma,
-                         Gamma=Gamma, beta=beta, epsilon=epsilon, K_max=K_max, a_M=bounds.a_M,
-                         b_m=bounds.b_m, b_M=bounds.b_M)
-        tuning.warn_unmet(self.conditions(bounds), stacklevel=3)
+    K_m0 = Param("initial small gain K_m^0 of (7.25), in (0, K_max]", check=positive)
+    gamma = Param("ratio gamma of the large gain to the small one (7.19); Theorem 4.1 asks "
+                  "gamma > 2 + b_M/b_m", check=large_gain_ratio)
+    Gamma = Param("adaptation rate Gamma of (7.25)", unit="1/s", check=positive)
+    beta = Param("threshold beta of (7.25), in samples: shorter intervals lower the gain",
+                 check=positive)
+    epsilon = Param("patience epsilon before the jump to K_max (7.25); Theorem 7.2 asks "
+                    "epsilon >= 1", check=positive)
+    K_max = Param("largest gain K_max of (7.25); Theorem 7.2 asks K_max > a_M/b_m",
+                  check=positive)
+    a_M = Param("bound |a| <= a_M of (7.4); enters tau_i (7.22) as in TWLC", check=nonnegative)
+    b_m = Param("lower bound b_m <= b of (7.4); enters tau_i (7.22)", check=positive)
+    b_M = Param("upper bound b <= b_M of (7.4); defaults to b_m", default=None, check=positive)
+
+    def setup(self) -> None:
+        if self.K_m0 > self.K_max:
+            raise ParameterError(f"K_m0={self.K_m0!r} must be <= K_max={self.K_max!r} (7.25)")
+        self.bounds = resolve_bounds(self)
+        tuning.warn_unmet(self.conditions(self.bounds), stacklevel=SETUP_STACKLEVEL + 1)
+
+    def pack(self) -> tuple[float, ...]:
+        b = self.bounds
+        return (self.K_m0, self.gamma, self.Gamma, self.beta, self.epsilon, self.K_max, self.Te,
+                b.a_M, b.b_m, b.b_M)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (0.0,) * SG_STATE + (self.K_m0,)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 7.2 (``epsilon >= 1``, ``K_max > a_M/b_m``), Theorem 4.1 (``gamma > 2 +

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
@@ -15,6 +14,7 @@ from slidingmode.controllers.tuning import (
     warn_unmet_given,
 )
 from slidingmode.numerics import sign
+from slidingmode.params import Param, nonnegative, positive
 from slidingmode.registry import register
 
 
@@ -100,19 +100,24 @@ class AdaptiveFirstOrderSMC(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("K", "sliding")
     core = staticmethod(adaptive_first_order_core)
 
-    def __init__(self, *, Te: float, K0: float, Gamma: float, epsilon: float,
-                 mu: float = 1e-3, a_M: float | None = None, b_m: float | None = None,
-                 b_M: float | None = None) -> None:
-        K0 = validation.positive("K0", K0)
-        Gamma = validation.positive("Gamma", Gamma)
-        epsilon = validation.positive("epsilon", epsilon)
-        mu = validation.positive("mu", mu)
-        Te = validation.positive("Te", Te)
-        self.K0, self.Gamma, self.epsilon, self.mu = K0, Gamma, epsilon, mu
-        given = given_bounds(a_M=a_M, b_m=b_m, b_M=b_M)
-        super().__init__(Te=Te, params=(Gamma, epsilon, mu, Te), state0=(K0,), K0=K0,
-                         Gamma=Gamma, epsilon=epsilon, mu=mu, **given)
-        warn_unmet_given(self, given)
+    K0 = Param("initial gain K(0) of (1.47)", check=positive)
+    Gamma = Param("adaptation rate Gamma of (1.49)", check=positive)
+    epsilon = Param("width epsilon of the real sliding set |sigma| < epsilon (1.48)",
+                    check=positive)
+    mu = Param("floor mu of the gain (1.49), 'very small'", default=1e-3, check=positive)
+    a_M = Param("bound |a| <= a_M of (1.46), for the theorem check", default=None,
+                check=nonnegative)
+    b_m = Param("lower bound b_m of (1.46)", default=None, check=positive)
+    b_M = Param("upper bound b_M of (1.46)", default=None, check=positive)
+
+    def setup(self) -> None:
+        warn_unmet_given(self, given_bounds(a_M=self.a_M, b_m=self.b_m, b_M=self.b_M))
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.Gamma, self.epsilon, self.mu, self.Te)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (self.K0,)
 
     @property
     def K(self) -> float:

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
@@ -17,10 +16,11 @@ from slidingmode.controllers.switching_gain import (
     PLANNED,
     SG_STATE,
     TWISTING_LIKE,
+    large_gain_ratio,
     sign_triggered_step,
-    validated_gains,
 )
-from slidingmode.controllers.tuning import Bounds, Condition
+from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
+from slidingmode.params import Param, nonnegative, positive
 from slidingmode.registry import register
 
 INTEGRAL = SG_STATE  # state index of v(kTe)
@@ -85,16 +85,23 @@ class IntegralTwistingLike(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("K", "large", "tau", "v", "v_dot")
     core = staticmethod(integral_twisting_like_core)
 
-    def __init__(self, *, Te: float, K_m: float, gamma: float, alpha: float,
-                 dphi_M: float) -> None:
-        K_m, gamma = validated_gains("K_m", K_m, gamma)
-        alpha = validation.positive("alpha", alpha)
-        dphi_M = validation.nonnegative("dphi_M", dphi_M)
-        self.K_m, self.gamma, self.alpha, self.dphi_M = K_m, gamma, alpha, dphi_M
-        super().__init__(Te=Te, params=(K_m, gamma, alpha, Te, dphi_M),
-                         state0=(0.0,) * (SG_STATE + 1), K_m=K_m, gamma=gamma, alpha=alpha,
-                         dphi_M=dphi_M)
-        tuning.warn_unmet(self.conditions(Bounds(dphi_M=dphi_M)), stacklevel=3)
+    K_m = Param("small gain K_m of the switched v' = u(kTe) (10.18)-(10.19); Theorem 10.1 asks "
+                "K_m > dphi_M", check=positive)
+    gamma = Param("ratio gamma of the large gain to the small one (10.19); Theorem 10.1 asks "
+                  "gamma > 2", check=large_gain_ratio)
+    alpha = Param("linear gain on sigma in (10.17) (not the alpha of (10.23))", check=positive)
+    dphi_M = Param("bound of |d(Delta phi)/dt| (Assumption 10.4.2); enters tau_i through "
+                   "(10.20)", check=nonnegative)
+
+    def setup(self) -> None:
+        tuning.warn_unmet(self.conditions(Bounds(dphi_M=self.dphi_M)),
+                          stacklevel=SETUP_STACKLEVEL + 1)
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.K_m, self.gamma, self.alpha, self.Te, self.dphi_M)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (0.0,) * (SG_STATE + 1)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 10.1 (``K_m > dphi_M``, ``gamma > 2``) and the ordering (10.20) it claims.

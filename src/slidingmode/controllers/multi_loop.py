@@ -22,9 +22,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from slidingmode import codegen
+from slidingmode import codegen, registry
 from slidingmode.controllers.base import Controller
 from slidingmode.errors import ParameterError
+from slidingmode.params import Param, anything, positive
 
 HEADER = 8  # offsets and lengths of one loop
 
@@ -86,69 +87,117 @@ class MultiLoop(Controller, abstract=True):
 
     Parameters
     ----------
-    loops : mapping of str to Controller
+    loops : mapping of str to Controller or to dict
         The loops in order, by name (the helicopter scheme uses ``psi``,
-        ``epsilon``, ``theta``). Each must have one output; all must share ``Te``.
-        Their internal signals appear in ``info`` as ``"<loop>.<name>"``.
+        ``epsilon``, ``theta``), each a controller or its config
+        ``{"id": ..., **config}`` (as :attr:`config` gives it). Each must have one
+        output; all must share ``Te``. Their internal signals appear in ``info``
+        as ``"<loop>.<name>"``.
+    Te : float, optional
+        The sampling period; it must equal the loops' (None takes theirs).
 
     Notes
     -----
     The loops' states are copied in at construction: ``reset`` and ``step`` of
     this block drive the copies, not the loop objects passed in.
+    ``MultiLoop(**m.config)`` rebuilds ``m``.
     """
 
     core: ClassVar[Callable[..., None]]
 
-    def __new__(cls, loops: Mapping[str, Controller]) -> MultiLoop:
-        ctrls = _check_loops(loops)
-        sub = _specialised(tuple(type(c).core for c in ctrls),
-                           tuple(type(c).id or type(c).__name__ for c in ctrls))
+    Te = Param("sampling period, shared by every loop; None takes the loops'", default=None,
+               unit="s", check=positive)
+    loops = Param("the loops in order, by name: single-output controllers, or their configs "
+                  "{'id': ..., **config}; (10.34)-(10.35) run three",
+                  check=anything("non-empty mapping of loop names to controllers or to "
+                                 "{'id': ..., **config}"))
+
+    def __new__(cls, loops: Mapping[str, Any], **values: Any) -> MultiLoop:
+        classes = [_loop_class(name, loop) for name, loop in _check_mapping(loops).items()]
+        sub = _specialised(tuple(k.core for k in classes),
+                           tuple(k.id or k.__name__ for k in classes))
+        if not issubclass(sub, cls):
+            raise ParameterError(f"{cls.__qualname__} runs other loops; build these with "
+                                 "MultiLoop(loops)")
         return super().__new__(sub)
 
-    def __init__(self, loops: Mapping[str, Controller]) -> None:
-        ctrls = _check_loops(loops)
-        names = list(loops)
-        Te = ctrls[0].Te
-        if any(not np.isclose(c.Te, Te, rtol=1e-12, atol=0.0) for c in ctrls):
-            raise ParameterError("every loop must have the same Te; got " + ", ".join(
-                f"{n}: {c.Te!r}" for n, c in zip(names, ctrls, strict=True)))
+    def __init__(self, loops: Mapping[str, Any], **values: Any) -> None:
+        super().__init__(loops=loops, **values)  # loops may be given by position
+
+    def setup(self) -> None:
+        loops = {name: _loop(name, loop) for name, loop in self.loops.items()}
+        Te = loops[next(iter(loops))].Te if self.Te is None else self.Te
+        if any(not np.isclose(c.Te, Te, rtol=1e-12, atol=0.0) for c in loops.values()):
+            given = "" if self.Te is None else f"Te={self.Te!r}; "
+            raise ParameterError(f"every loop must have the same Te; got {given}" + ", ".join(
+                f"{n}: {c.Te!r}" for n, c in loops.items()))
+        self.settle(loops=loops, Te=Te)
+        self.info_names = tuple(  # type: ignore[misc] - the loops decide these
+            f"{name}.{i}" for name, c in loops.items() for i in c.info_names or ("info",))
+        self.needs = sum(c.needs for c in loops.values())  # type: ignore[misc]
+        self.n_controls = len(loops)  # type: ignore[misc]
+        self.order = min(c.order for c in loops.values())  # type: ignore[misc]
+
+    def pack(self) -> np.ndarray:
+        ctrls = list(self.loops.values())
         header: list[float] = [float(len(ctrls))]
-        params: list[np.ndarray] = []
-        states: list[np.ndarray] = []
-        info_names: list[str] = []
         p_off = 1 + HEADER * len(ctrls)
         st_off = info_off = s_off = 0
-        for name, c in zip(names, ctrls, strict=True):
-            c.reset()
+        for c in ctrls:
             n_info = max(1, len(c.info_names))  # a core may write info[0] even without names
             header += [p_off, c.params.size, st_off, c.state.size, info_off, n_info, s_off,
                        c.needs]
-            params.append(c.params)
-            states.append(c.state.copy())
-            info_names += [f"{name}.{i}" for i in c.info_names] or [f"{name}.info"]
             p_off += c.params.size
             st_off += c.state.size
             info_off += n_info
             s_off += c.needs
-        self.loops = dict(zip(names, ctrls, strict=True))
-        self.info_names = tuple(info_names)  # type: ignore[misc]
-        self.needs = s_off  # type: ignore[misc]
-        self.n_controls = len(ctrls)  # type: ignore[misc]
-        self.order = min(c.order for c in ctrls)  # type: ignore[misc]
-        config: dict[str, Any] = {n: {"id": type(c).id, **c.config} for n, c in self.loops.items()}
-        super().__init__(Te=Te, params=np.concatenate([np.asarray(header), *params]),
-                         state0=np.concatenate(states), loops=config)
+        return np.concatenate([np.asarray(header), *(c.params for c in ctrls)])
+
+    def initial_state(self) -> np.ndarray:
+        for c in self.loops.values():
+            c.reset()
+        return np.concatenate([c.state for c in self.loops.values()])
+
+    @property
+    def config(self) -> Mapping[str, Any]:
+        """``Te`` and each loop as ``{"id": ..., **config}``; ``MultiLoop(**config)`` rebuilds
+        this block."""
+        return {**super().config,
+                "loops": {name: {"id": _loop_id(type(c)), **c.config}
+                          for name, c in self.loops.items()}}
+
+    def replace(self, **changes: Any) -> MultiLoop:
+        """A copy with ``changes`` applied (new loops may need another compiled core)."""
+        return MultiLoop(**{**self._values, **changes})
 
 
-def _check_loops(loops: Mapping[str, Controller]) -> list[Controller]:
+def _check_mapping(loops: Any) -> Mapping[str, Any]:
     if not isinstance(loops, Mapping) or not loops:
         raise ParameterError(f"loops={loops!r} must be a non-empty mapping of loop names to "
                              "controllers")
-    ctrls = list(loops.values())
-    for name, c in loops.items():
-        if not isinstance(c, Controller):
-            raise ParameterError(f"loops[{name!r}]={c!r} must be a Controller")
-        if c.n_controls != 1:
-            raise ParameterError(f"loops[{name!r}] has {c.n_controls} outputs; each loop must "
-                                 "drive one channel")
-    return ctrls
+    return loops
+
+
+def _loop_id(cls: type[Controller]) -> str:
+    """The registry id that finds ``cls`` again: its id, else ``"module:Class"``."""
+    return cls.id or f"{cls.__module__}:{cls.__qualname__}"
+
+
+def _loop_class(name: str, loop: Any) -> type[Controller]:
+    """The class of loop ``name``: that of a controller, or the one its config's id names."""
+    if isinstance(loop, Controller):
+        return type(loop)
+    if isinstance(loop, Mapping) and "id" in loop:
+        return registry.get("controller", loop["id"])
+    raise ParameterError(f"loops[{name!r}]={loop!r} must be a Controller or its config "
+                         "{'id': ..., **config}")
+
+
+def _loop(name: str, loop: Any) -> Controller:
+    """Loop ``name`` as a controller (built from its config if need be), with one output."""
+    if not isinstance(loop, Controller):
+        loop = _loop_class(name, loop)(**{k: v for k, v in loop.items() if k != "id"})
+    if loop.n_controls != 1:
+        raise ParameterError(f"loops[{name!r}] has {loop.n_controls} outputs; each loop must "
+                             "drive one channel")
+    return loop

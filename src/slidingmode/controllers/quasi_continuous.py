@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
@@ -17,6 +15,7 @@ from slidingmode.controllers.tuning import (
 )
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
+from slidingmode.params import Param, nonnegative, positive, reals_of, whole
 from slidingmode.registry import register
 
 # beta_1, ..., beta_{r-1} of Levant (2005b) for r <= 3; (1.43)-(1.44) leave them free.
@@ -89,29 +88,32 @@ class QuasiContinuous(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("psi", "N")
     core = staticmethod(quasi_continuous_core)
 
-    def __init__(self, *, Te: float, alpha: float, r: int = 2,
-                 beta: Sequence[float] | None = None, a_M: float | None = None,
-                 b_m: float | None = None) -> None:
-        alpha = validation.positive("alpha", alpha)
-        r = validation.integer("r", r, minimum=1)
-        if beta is None:
+    alpha = Param("gain alpha of (1.42), large enough depending on a_M, b_m, b_M",
+                  check=positive)
+    r = Param("sliding order r of (1.41)-(1.42) = relative degree of sigma (1.39)", default=2,
+              check=whole(1))
+    beta = Param("beta_1, ..., beta_{r-1} of (1.41), each > 0; Levant's (2005b) (1,) for r = 2, "
+                 "(1, 2) for r = 3 by default", default=None, check=reals_of(positive))
+    a_M = Param("bound |a| <= a_M of (1.40), for the theorem check", default=None,
+                check=nonnegative)
+    b_m = Param("lower bound b_m of (1.40)", default=None, check=positive)
+
+    def setup(self) -> None:
+        r = self.r
+        if self.beta is None:
             if r not in DEFAULT_BETAS:
                 raise ParameterError(f"beta must be given for r={r} (r - 1 = {r - 1} values): "
                                      "defaults exist only for r <= 3")
-            beta = DEFAULT_BETAS[r]
-        betas = [validation.positive(f"beta[{i}]", b) for i, b in enumerate(beta)]
-        if len(betas) != r - 1:
-            raise ParameterError(f"beta={list(beta)!r} has {len(betas)} values; r={r} needs "
-                                 f"r - 1 = {r - 1} (beta_1, ..., beta_{{r-1}} of (1.41))")
-        self.alpha = alpha
-        self.r = r
-        self.beta = tuple(betas)
+            self.settle(beta=DEFAULT_BETAS[r])
+        if len(self.beta) != r - 1:
+            raise ParameterError(f"beta={list(self.beta)!r} has {len(self.beta)} values; r={r} "
+                                 f"needs r - 1 = {r - 1} (beta_1, ..., beta_{{r-1}} of (1.41))")
         self.order = r  # type: ignore[misc] - sliding order and inputs depend on r
         self.needs = r  # type: ignore[misc]
-        given = given_bounds(a_M=a_M, b_m=b_m)
-        super().__init__(Te=Te, params=(alpha, r, *betas), alpha=alpha, r=r, beta=list(betas),
-                         **given)
-        warn_unmet_given(self, given)
+        warn_unmet_given(self, given_bounds(a_M=self.a_M, b_m=self.b_m))
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.alpha, self.r, *self.beta)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """alpha > a_M/b_m: the bounded input |u| <= alpha can dominate |a|/b (necessary)."""

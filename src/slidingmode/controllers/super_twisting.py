@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import (
@@ -17,6 +16,7 @@ from slidingmode.controllers.tuning import (
 )
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign, spow
+from slidingmode.params import Param, nonnegative, positive, real
 from slidingmode.registry import register
 
 
@@ -99,32 +99,40 @@ class SuperTwisting(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("u1", "limited")
     core = staticmethod(super_twisting_core)
 
-    def __init__(self, *, Te: float, lam: float | None = None, alpha: float | None = None,
-                 p: float | None = None, q: float | None = None, U_M: float | None = None,
-                 u1_0: float = 0.0, C: float | None = None, b_m: float | None = None,
-                 b_M: float | None = None, a_M: float | None = None) -> None:
-        if p is not None or q is not None:
-            if lam is not None or alpha is not None:
+    lam = Param("lambda of (1.38) ('lambda' is a Python keyword); Levant's bound in conditions()",
+                default=None, check=positive)
+    alpha = Param("alpha of (1.38); sufficient: alpha > C/b_m", default=None, check=positive)
+    p = Param("gain p of (10.35), instead of lam, alpha: lambda = p (the config keeps lam)",
+              default=None, check=positive)
+    q = Param("gain q of (10.35), given with p: alpha = q/2 (the config keeps alpha)",
+              default=None, check=positive)
+    U_M = Param("bound U_M of the input in (1.37)-(1.38); None drops the branch |u| > U_M, "
+                "as (10.35) does", default=None, check=positive)
+    u1_0 = Param("initial value of the integral term u1 of (1.38)", default=0.0, check=real)
+    C = Param("bound C of |a'| + U_M |b'| (1.37), for the theorem check", default=None,
+              check=nonnegative)
+    b_m = Param("lower bound b_m of b (1.37)", default=None, check=positive)
+    b_M = Param("upper bound b_M of b (1.37)", default=None, check=positive)
+    a_M = Param("bound |a| <= a_M (1.37), for the input-bound check", default=None,
+                check=nonnegative)
+
+    def setup(self) -> None:
+        if self.p is not None or self.q is not None:
+            if self.lam is not None or self.alpha is not None:
                 raise ParameterError("give either (lam, alpha) of (1.38) or (p, q) of (10.35), "
                                      "not both")
-            if p is None or q is None:
+            if self.p is None or self.q is None:
                 raise ParameterError("p and q of (10.35) must be given together")
-            lam = validation.positive("p", p)
-            alpha = 0.5 * validation.positive("q", q)
-        if lam is None or alpha is None:
+            self.settle(lam=self.p, alpha=0.5 * self.q, p=None, q=None)
+        if self.lam is None or self.alpha is None:
             raise ParameterError("super-twisting needs lam and alpha (1.38), or p and q (10.35)")
-        self.lam = validation.positive("lam", lam)
-        self.alpha = validation.positive("alpha", alpha)
-        self.U_M = math.inf if U_M is None else validation.positive("U_M", U_M)
-        u1_0 = validation.real("u1_0", u1_0)
-        Te = validation.positive("Te", Te)
-        config = {"lam": self.lam, "alpha": self.alpha, "u1_0": u1_0}
-        if U_M is not None:
-            config["U_M"] = self.U_M
-        given = given_bounds(C=C, b_m=b_m, b_M=b_M, a_M=a_M)
-        super().__init__(Te=Te, params=(self.lam, self.alpha, self.U_M, Te), state0=(u1_0,),
-                         **config, **given)
-        warn_unmet_given(self, given)
+        warn_unmet_given(self, given_bounds(C=self.C, b_m=self.b_m, b_M=self.b_M, a_M=self.a_M))
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.lam, self.alpha, math.inf if self.U_M is None else self.U_M, self.Te)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (self.u1_0,)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """alpha > C/b_m (1.38), Levant's lambda bound and, with U_M, |a/b| < U_M (1.37)."""
@@ -138,7 +146,7 @@ class SuperTwisting(Controller):
                       "lambda >= sqrt(4 C b_M (b_m alpha + C) / (b_m^3 (b_m alpha - C)))",
                       self.lam, ">=", lam_min, "Levant (1998); (1.38) asks lambda large enough"),
         ]
-        if math.isfinite(self.U_M) and bounds.a_M is not None:
+        if self.U_M is not None and bounds.a_M is not None:
             conds.append(condition("input_bound", "|a/b| <= a_M/b_m < q U_M with q < 1",
                                    bounds.a_M / b_m, "<", self.U_M, "(1.37)"))
         return conds

@@ -32,9 +32,10 @@ from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
-from slidingmode.controllers.tuning import Bounds, Condition
+from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
+from slidingmode.params import Param, greater_than, nonnegative, one_of, positive
 from slidingmode.registry import register
 
 # T_H policies (params[2]).
@@ -158,10 +159,8 @@ def switching_gain_core(t, s, p, st, info, u):
     info[2] = st[PLANNED] * p[3]
 
 
-def validated_gains(K_name: str, K: float, gamma: float) -> tuple[float, float]:
-    """The hard constraints of (3.1)-(3.2): gain ``K > 0`` and ratio ``gamma > 1``."""
-    return (validation.positive(K_name, K),
-            validation.greater("gamma", gamma, 1.0, "the large gain must exceed the small one"))
+#: the hard constraint on the ratio gamma of (3.2)
+large_gain_ratio = greater_than(1.0, "the large gain must exceed the small one")
 
 
 def gain_conditions(K_m: float, gamma: float, bounds: Bounds, source: str) -> list[Condition]:
@@ -178,44 +177,72 @@ def smofc_eta(gamma: float) -> float:
     return (gamma * gamma - gamma - 2.0) / (2.0 * (gamma - 3.0))
 
 
-def bounds_or_none(a_M: float | None, b_m: float | None, b_M: float | None) -> Bounds | None:
-    """Bounds (2.5) given to a constructor: None, or a_M and b_m (b_M defaults to b_m)."""
+def resolve_bounds(ctrl: Controller) -> Bounds | None:
+    """The bounds (2.5) given to ``ctrl`` as ``a_M, b_m, b_M``, from its ``setup``.
+
+    None when none is given; otherwise ``a_M`` and ``b_m`` must come together and
+    ``b_M`` defaults to ``b_m`` (settled into the config).
+    """
+    a_M, b_m, b_M = ctrl.a_M, ctrl.b_m, ctrl.b_M
     if a_M is None and b_m is None and b_M is None:
         return None
     if a_M is None or b_m is None:
         raise ParameterError("give the bounds a_M and b_m together (b_M defaults to b_m)")
-    return Bounds(a_M=a_M, b_m=b_m, b_M=b_m if b_M is None else b_M)
+    bounds = Bounds(a_M=a_M, b_m=b_m, b_M=b_m if b_M is None else b_M)
+    ctrl.settle(b_M=bounds.b_M)
+    return bounds
 
 
-class SwitchingGainController(Controller):
-    """Shared constructor of the switching-gain family: validates ``K_m`` and ``gamma``.
+class SwitchingGainController(Controller, abstract=True):
+    """Shared parameters of the switching-gain family: ``K_m``, ``gamma`` and the bounds.
 
     When bounds are given, every sufficient condition of :meth:`conditions` that
     fails warns with :class:`~slidingmode.errors.TheoremConditionWarning`.
+    Subclasses say their T_H policy by :meth:`policy`.
     """
 
     info_names: ClassVar[tuple[str, ...]] = ("K", "large")
     core = staticmethod(switching_gain_core)
     order: ClassVar[int] = 2
 
-    def __init__(self, *, Te: float, K_m: float, gamma: float, policy: int,
-                 bounds: Bounds | None = None, **config: object) -> None:
-        K_m, gamma = validated_gains("K_m", K_m, gamma)
-        self.K_m = K_m
-        self.gamma = gamma
-        self.bounds = bounds
-        b = bounds or Bounds(a_M=0.0, b_m=1.0, b_M=1.0)
-        if bounds is not None:
-            config.update(a_M=b.a_M, b_m=b.b_m, b_M=b.b_M)
-        super().__init__(Te=Te, params=(K_m, gamma, policy, Te, b.a_M, b.b_m, b.b_M),
-                         state0=(0.0,) * SG_STATE, K_m=K_m, gamma=gamma, **config)
-        if bounds is not None:
-            tuning.warn_unmet(self.conditions(bounds), stacklevel=4)
+    K_m = Param("small gain K_m of (3.1)-(3.2); Theorem 3.1 asks K_m > a_M/b_m",
+                check=positive)
+    gamma = Param("ratio gamma of the large gain gamma K_m to the small one, (3.2); "
+                  "Theorem 3.1 asks gamma > 2 + b_M/b_m", check=large_gain_ratio)
+    a_M = Param("bound |a| <= a_M of (2.5), for the theorem check", default=None,
+                check=nonnegative)
+    b_m = Param("lower bound b_m <= b of (2.5)", default=None, check=positive)
+    b_M = Param("upper bound b <= b_M of (2.5); defaults to b_m", default=None, check=positive)
+
+    def setup(self) -> None:
+        self.resolve_gains()
+        self.bounds = resolve_bounds(self)
+        if self.bounds is not None:
+            tuning.warn_unmet(self.conditions(self.bounds), stacklevel=SETUP_STACKLEVEL + 1)
+
+    def resolve_gains(self) -> None:
+        """Settle ``K_m`` and ``gamma`` from another form of the gains (none here)."""
+
+    def policy(self) -> int:
+        """The T_H policy that ``switching_gain_core`` applies (``params[2]``)."""
+        raise NotImplementedError
+
+    def pack(self) -> tuple[float, ...]:
+        b = self.bounds or Bounds(a_M=0.0, b_m=1.0, b_M=1.0)
+        return (self.K_m, self.gamma, self.policy(), self.Te, b.a_M, b.b_m, b.b_M)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (0.0,) * SG_STATE
 
     def extremes(self, bounds: Bounds) -> tuple[float, float, float, float]:
         """(3.6) under ``bounds``: ``(K_m^max, K_m^min, K_M^max, K_M^min)``."""
         a_M, b_m, b_M = bounds.require("a_M", "b_m", "b_M")
         return tuple(float(v) for v in gain_extremes(self.K_m, self.gamma, a_M, b_m, b_M))
+
+
+def standard_gains(K_m: float, gamma: float) -> tuple[float, float]:
+    """The twisting gains ``K1 = K_m (gamma + 1)/2``, ``K2 = K_m (gamma - 1)/2`` of (3.32)."""
+    return 0.5 * K_m * (gamma + 1.0), 0.5 * K_m * (gamma - 1.0)
 
 
 @register("controller", "twisting")
@@ -249,39 +276,38 @@ class Twisting(SwitchingGainController):
 
     needs: ClassVar[int] = 2
 
-    def __init__(self, *, Te: float, K_m: float | None = None, gamma: float | None = None,
-                 K1: float | None = None, K2: float | None = None,
-                 form: str = "switching-gain", a_M: float | None = None,
-                 b_m: float | None = None, b_M: float | None = None) -> None:
-        form = validation.choice("form", form, ("switching-gain", "standard"))
-        if K1 is not None or K2 is not None:
-            if K_m is not None or gamma is not None:
+    K_m = Param("small gain K_m of (3.32)-(3.34); Theorem 3.3 asks K_m > a_M/b_m (or give "
+                "K1, K2)", default=None, check=positive)
+    gamma = Param("ratio gamma of the large gain to the small one, (3.32)-(3.34); Theorem 3.3 "
+                  "asks gamma > 2 + b_M/b_m (or give K1, K2)", default=None,
+                  check=large_gain_ratio)
+    K1 = Param("standard gain K1 of (3.30), K1 > K2; instead of K_m, gamma: K_m = K1 - K2, "
+               "gamma = (K1 + K2)/(K1 - K2) (3.32), which the config keeps", default=None,
+               check=positive)
+    K2 = Param("standard gain K2 > 0 of (3.30), given with K1", default=None, check=positive)
+    form = Param("switching-gain (3.33)-(3.34) or standard (3.30)", default="switching-gain",
+                 check=one_of("switching-gain", "standard"))
+
+    def resolve_gains(self) -> None:
+        """One form of the gains: (K1, K2) of (3.30) settle to (K_m, gamma) by (3.32)."""
+        if self.K1 is not None or self.K2 is not None:
+            if self.K_m is not None or self.gamma is not None:
                 raise ParameterError("give either (K_m, gamma) or (K1, K2), not both")
-            if K1 is None or K2 is None:
+            if self.K1 is None or self.K2 is None:
                 raise ParameterError("K1 and K2 must be given together")
-            K2 = validation.positive("K2", K2)
-            K1 = validation.greater("K1", K1, K2, "K1 > K2 > 0 (3.31)")
-            K_m, gamma = K1 - K2, (K1 + K2) / (K1 - K2)
-        if K_m is None or gamma is None:
+            K1 = validation.greater("K1", self.K1, self.K2, "K1 > K2 > 0 (3.31)")
+            K2 = self.K2
+            self.settle(K_m=K1 - K2, gamma=(K1 + K2) / (K1 - K2), K1=None, K2=None)
+        if self.K_m is None or self.gamma is None:
             raise ParameterError("twisting needs K_m and gamma (or K1 and K2)")
-        policy = TWISTING_STANDARD if form == "standard" else TWISTING
-        super().__init__(Te=Te, K_m=K_m, gamma=gamma, policy=policy,
-                         bounds=bounds_or_none(a_M, b_m, b_M), form=form)
 
-    @property
-    def K1(self) -> float:
-        """Standard-form gain ``K1 = K_m (gamma + 1) / 2`` (3.32)."""
-        return 0.5 * self.K_m * (self.gamma + 1.0)
-
-    @property
-    def K2(self) -> float:
-        """Standard-form gain ``K2 = K_m (gamma - 1) / 2`` (3.32)."""
-        return 0.5 * self.K_m * (self.gamma - 1.0)
+    def policy(self) -> int:
+        return TWISTING_STANDARD if self.form == "standard" else TWISTING
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 3.3 (``K_m > a_M/b_m``, ``gamma > 2 + b_M/b_m``) and (3.31) on K1, K2."""
         a_M, b_m, b_M = bounds.require("a_M", "b_m", "b_M")
-        K1, K2 = self.K1, self.K2
+        K1, K2 = standard_gains(self.K_m, self.gamma)
         return [*gain_conditions(self.K_m, self.gamma, bounds, "Theorem 3.3"),
                 tuning.condition("K1-K2", "(K1 - K2) b_m > a_M", (K1 - K2) * b_m, ">", a_M,
                                  "(3.31)"),
@@ -306,7 +332,7 @@ class Twisting(SwitchingGainController):
         return {"z1": (mu1**2 / (2.0 * Kmin) + mu1 - 0.5 * Kmin) * Te**2, "z2": mu1 * Te}
 
 
-class SignTriggered(SwitchingGainController):
+class SignTriggered(SwitchingGainController, abstract=True):
     """Base of 2SMOFC and TWLC: the large gain starts at each detected sign change of z1."""
 
     needs: ClassVar[int] = 1
@@ -337,10 +363,8 @@ class SecondOrderOutputFeedback(SignTriggered):
     interval. The first sample is never a detection (no previous sign).
     """
 
-    def __init__(self, *, Te: float, K_m: float, gamma: float, a_M: float | None = None,
-                 b_m: float | None = None, b_M: float | None = None) -> None:
-        super().__init__(Te=Te, K_m=K_m, gamma=gamma, policy=SMOFC,
-                         bounds=bounds_or_none(a_M, b_m, b_M))
+    def policy(self) -> int:
+        return SMOFC
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 3.4: ``K_m > a_M/b_m`` and ``gamma > 3``."""
@@ -400,10 +424,13 @@ class TwistingLike(SignTriggered):
       there, ``(3.8)``.
     """
 
-    def __init__(self, *, Te: float, K_m: float, gamma: float, a_M: float, b_m: float,
-                 b_M: float | None = None) -> None:
-        bounds = bounds_or_none(a_M, b_m, b_M)
-        super().__init__(Te=Te, K_m=K_m, gamma=gamma, policy=TWISTING_LIKE, bounds=bounds)
+    a_M = Param("bound |a| <= a_M of (2.5); it enters tau_i through (3.6), (4.6)",
+                check=nonnegative)
+    b_m = Param("lower bound b_m <= b of (2.5); it enters tau_i through (3.6), (4.6)",
+                check=positive)
+
+    def policy(self) -> int:
+        return TWISTING_LIKE
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 4.1: ``K_m > a_M/b_m`` and ``gamma > 2 + b_M/b_m``."""

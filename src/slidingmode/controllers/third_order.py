@@ -12,7 +12,6 @@ from typing import ClassVar
 
 import numpy as np
 
-from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers import tuning
 from slidingmode.controllers.base import Controller
@@ -20,13 +19,14 @@ from slidingmode.controllers.switching_gain import (
     SG_STATE,
     SMOFC,
     STARTED,
-    bounds_or_none,
+    large_gain_ratio,
+    resolve_bounds,
     sign_triggered_step,
     smofc_eta,
-    validated_gains,
 )
-from slidingmode.controllers.tuning import Bounds, Condition
+from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
 from slidingmode.numerics import spow
+from slidingmode.params import Param, nonnegative, positive
 from slidingmode.registry import register
 
 GAIN = SG_STATE  # state index of K_m
@@ -65,26 +65,38 @@ def layer_excursion(gamma: float) -> float:
             - 9 * eta - 2 * g**3 + 5 * g - 1) / 6.0
 
 
-class ThirdOrderBase(Controller):
-    """Shared constructor of 3SMC and adaptive 3SMC."""
+class ThirdOrderBase(Controller, abstract=True):
+    """Shared parameters of 3SMC and adaptive 3SMC; a subclass gives ``K_m0``, ``K_mm``
+    and ``Lambda`` of the core (a constant gain has ``K_mm = Lambda = 0``)."""
 
     order: ClassVar[int] = 3
     needs: ClassVar[int] = 2
     info_names: ClassVar[tuple[str, ...]] = ("K", "large", "layer", "sigma_bar", "K_m")
     core = staticmethod(third_order_core)
 
-    def __init__(self, *, Te: float, K_m0: float, gamma: float, alpha: float, mu: float,
-                 K_mm: float, Lambda: float, bounds: Bounds | None,
-                 config: dict[str, float | None]) -> None:
-        K_m0, gamma = validated_gains("K_m0", K_m0, gamma)
-        alpha = validation.positive("alpha", alpha)
-        mu = validation.positive("mu", mu)
-        self.K_m0, self.gamma, self.alpha, self.mu = K_m0, gamma, alpha, mu
-        self.K_mm, self.Lambda, self.bounds = K_mm, Lambda, bounds
-        super().__init__(Te=Te, params=(K_m0, gamma, alpha, mu, Te, K_mm, Lambda),
-                         state0=(0.0,) * SG_STATE + (K_m0, 2.0), **config)
-        if bounds is not None:
-            tuning.warn_unmet(self.conditions(bounds), stacklevel=4)
+    K_m0: float
+    K_mm: float
+    Lambda: float
+
+    gamma = Param("ratio gamma of the large gain of 2SMOFC (8.10)-(8.12); Theorem 8.1 asks "
+                  "gamma > 3, Proposition 8.5.1 gamma > 3 b_M/b_m + 4", check=large_gain_ratio)
+    alpha = Param("gain alpha of the terminal surface (8.6), (8.8)", check=positive)
+    mu = Param("width of the layer L2 of (8.5), in units of K_m Te^3", check=positive)
+    a_M = Param("bound |a| <= a_M of (8.4), for the theorem check", default=None,
+                check=nonnegative)
+    b_m = Param("lower bound b_m <= b of (8.4)", default=None, check=positive)
+    b_M = Param("upper bound b <= b_M of (8.4); defaults to b_m", default=None, check=positive)
+
+    def setup(self) -> None:
+        self.bounds = resolve_bounds(self)
+        if self.bounds is not None:
+            tuning.warn_unmet(self.conditions(self.bounds), stacklevel=SETUP_STACKLEVEL + 1)
+
+    def pack(self) -> tuple[float, ...]:
+        return (self.K_m0, self.gamma, self.alpha, self.mu, self.Te, self.K_mm, self.Lambda)
+
+    def initial_state(self) -> tuple[float, ...]:
+        return (0.0,) * SG_STATE + (self.K_m0, 2.0)
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 8.1 (``gamma > 3``), Proposition 8.5.1 and, with a noise bound, 8.5.2."""
@@ -124,14 +136,16 @@ class ThirdOrderSMC(ThirdOrderBase):
         Bounds (8.4); if given, unmet conditions warn.
     """
 
-    def __init__(self, *, Te: float, K_m: float, gamma: float, alpha: float, mu: float,
-                 a_M: float | None = None, b_m: float | None = None,
-                 b_M: float | None = None) -> None:
-        K_m = validation.positive("K_m", K_m)  # named as the caller knows it
-        super().__init__(Te=Te, K_m0=K_m, gamma=gamma, alpha=alpha, mu=mu, K_mm=0.0, Lambda=0.0,
-                         bounds=bounds_or_none(a_M, b_m, b_M),
-                         config=dict(K_m=K_m, gamma=gamma, alpha=alpha, mu=mu, a_M=a_M, b_m=b_m,
-                                     b_M=b_M))
+    K_mm: ClassVar[float] = 0.0
+    Lambda: ClassVar[float] = 0.0
+
+    K_m = Param("gain K_m of 2SMOFC (8.10)-(8.12); Lemma 8.3.1 asks K_m > (a_M + a_M*)/b_m",
+                check=positive)
+
+    @property
+    def K_m0(self) -> float:
+        """The constant gain, ``K_m`` (the initial gain of the shared core)."""
+        return self.K_m
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """As the base, plus the part of Lemma 8.3.1's ``K_m > (a_M + a_M*)/b_m`` known a priori."""
@@ -194,13 +208,8 @@ class AdaptiveThirdOrderSMC(ThirdOrderBase):
     below ``K_mm``.
     """
 
-    def __init__(self, *, Te: float, K_m0: float, gamma: float, alpha: float, mu: float,
-                 K_mm: float, Lambda: float, a_M: float | None = None,
-                 b_m: float | None = None, b_M: float | None = None) -> None:
-        K_mm = validation.positive("K_mm", K_mm)
-        Lambda = validation.positive("Lambda", Lambda)
-        super().__init__(Te=Te, K_m0=K_m0, gamma=gamma, alpha=alpha, mu=mu, K_mm=K_mm,
-                         Lambda=Lambda, bounds=bounds_or_none(a_M, b_m, b_M),
-                         config=dict(K_m0=K_m0, gamma=gamma, alpha=alpha, mu=mu, K_mm=K_mm,
-                                     Lambda=Lambda, a_M=a_M, b_m=b_m, b_M=b_M))
+    K_m0 = Param("initial gain K_m(0) of (8.38)", check=positive)
+    K_mm = Param("floor K_mm of the gain in (8.38); Proposition 8.5.2 sizes L2 by it",
+                 check=positive)
+    Lambda = Param("adaptation rate Lambda of (8.38)", unit="1/s", check=positive)
 
