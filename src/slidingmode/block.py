@@ -33,7 +33,7 @@ import numpy as np
 from numba.core.registry import CPUDispatcher
 
 from slidingmode.errors import BlockError, ParameterError
-from slidingmode.params import RESERVED, Param, to_json
+from slidingmode.params import RESERVED, Param, signal_schema, to_json
 
 
 def as_params(values: Any) -> np.ndarray:
@@ -222,6 +222,16 @@ class Block:
     def schema(cls) -> dict[str, dict[str, Any]]:
         """Each parameter's declaration as JSON: meaning, unit, constraint, default."""
         return {n: p.schema() for n, p in cls.parameters.items()}
+
+    #: the class attributes that name this kind's signals (a plant's states, ...)
+    signal_groups: ClassVar[tuple[str, ...]] = ()
+
+    @classmethod
+    def signals(cls) -> dict[str, list[dict[str, str]]]:
+        """Each group of named signals (``state_names``, ``info_names``, ...) as JSON:
+        every name with its meaning and unit (:class:`~slidingmode.params.Signal`)."""
+        return {group: [signal_schema(n) for n in getattr(cls, group)]
+                for group in cls.signal_groups}
 
     def __repr__(self) -> str:
         shown = {n: v for n, v in self._values.items()

@@ -194,6 +194,35 @@ class Param:
         return f"Param({self.meaning!r}, default={self.default!r}, unit={self.unit!r})"
 
 
+class Signal(str):
+    """A named signal with its meaning and unit: a plant's state, input or output, or
+    a controller's info entry. It is its name everywhere a name is used::
+
+        state_names = (Signal("q", "position", "m"), Signal("v", "velocity", "m/s"))
+
+    Plain strings are signals without meaning or unit.
+    """
+
+    meaning: str
+    unit: str
+
+    def __new__(cls, name: str, meaning: str = "", unit: str = "") -> Signal:
+        obj = super().__new__(cls, name)
+        obj.meaning = meaning
+        obj.unit = unit
+        return obj
+
+    def schema(self) -> dict[str, str]:
+        """The signal as JSON: name, meaning and unit."""
+        return {"name": str(self), "meaning": self.meaning, "unit": self.unit}
+
+
+def signal_schema(name: str) -> dict[str, str]:
+    """A name (a :class:`Signal` or a plain string) as JSON: name, meaning and unit."""
+    return name.schema() if isinstance(name, Signal) else {"name": name, "meaning": "",
+                                                           "unit": ""}
+
+
 def to_json(value: Any) -> Any:
     """A parameter value as plain JSON data: tuples become lists, numpy numbers
     Python numbers, and a nested block-like object (with ``config``) its config."""

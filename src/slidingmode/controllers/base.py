@@ -41,7 +41,8 @@ class Controller(Block, abstract=True):
         ``s[0] .. s[needs - 1]`` only.
     info_names : tuple of str
         Names of the internal signals written to ``info`` (adaptive gain, layer, ...);
-        ``core`` writes ``info[0] .. info[len(info_names) - 1]``.
+        ``core`` writes ``info[0] .. info[len(info_names) - 1]``. A name may be a
+        :class:`~slidingmode.params.Signal` with its meaning and unit.
     n_controls : int
         Number of control channels written to ``u`` (1 for every SISO law).
 
@@ -55,6 +56,7 @@ class Controller(Block, abstract=True):
     n_controls: ClassVar[int] = 1
     core: ClassVar[Callable[..., None]]
     cores = MappingProxyType({"core": 6})
+    signal_groups = ("info_names",)
     core_arguments = MappingProxyType({"core": "(t, s, p, st, info, u)"})
 
     Te = Param("sampling period of the controller", unit="s", check=positive)

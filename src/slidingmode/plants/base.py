@@ -57,7 +57,9 @@ class Plant(Block, abstract=True):
     ---------------
     state_names, input_names, output_names : tuple of str
         Names of x, w and y; their lengths give the dimensions. No
-        ``output_names`` (the default) means every state is measured.
+        ``output_names`` (the default) means every state is measured. A name
+        may be a :class:`~slidingmode.params.Signal`, which adds its meaning
+        and unit to :meth:`signals`.
     """
 
     state_names: ClassVar[tuple[str, ...]] = ()
@@ -67,6 +69,7 @@ class Plant(Block, abstract=True):
     measure_core: ClassVar[Callable[..., None]] = staticmethod(measure_full_state)
     project_core: ClassVar[Callable[..., None]] = staticmethod(no_projection)
     cores = MappingProxyType({"rhs_core": 5, "measure_core": 4, "project_core": 3})
+    signal_groups = ("state_names", "input_names", "output_names")
     core_arguments = MappingProxyType({"rhs_core": "(t, x, w, p, dx)",
                                        "measure_core": "(t, x, p, y)",
                                        "project_core": "(t, x, p)"})

@@ -6,7 +6,7 @@ import math
 from typing import ClassVar
 
 from slidingmode.compiled import compiled
-from slidingmode.params import Param, positive
+from slidingmode.params import Param, Signal, positive
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
@@ -26,7 +26,8 @@ class FirstOrderExample(Plant):
     With ``sigma = x2 + c1 x1`` (1.22) it has relative degree 1.
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("x1", "x2")
+    state_names: ClassVar[tuple[str, ...]] = (Signal("x1", "output y of (1.21)"),
+                                              Signal("x2", "derivative of x1"))
     rhs_core = staticmethod(first_order_example_rhs)
 
     alpha = Param("amplitude alpha of the matched perturbation", default=1.0)
@@ -53,7 +54,8 @@ class PerturbedDoubleIntegrator(Plant):
         Constant control gain, > 0 (1 in (5.1)).
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("z1", "z2")
+    state_names: ClassVar[tuple[str, ...]] = (Signal("z1", "sliding variable sigma of (5.1)"),
+                                              Signal("z2", "its derivative sigma'"))
     rhs_core = staticmethod(perturbed_double_integrator_rhs)
 
     A = Param("perturbation amplitude (5 in Section 5.1)", default=5.0)
