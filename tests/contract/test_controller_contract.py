@@ -6,12 +6,16 @@ and a bound on |u| that its law guarantees for ``|s_i| <= S_MAX`` over
 ``N_STEPS`` samples. For each example it checks finite, bounded outputs on
 random input; that ``reset`` restores identical behaviour; that ``info`` exposes
 exactly the signals named by ``info_names``; that ``step`` and the pure-Python
-``core.py_func`` agree bit for bit; that ``config`` rebuilds the same
-controller; and that the tuning interface answers under full bounds.
+``core.py_func`` agree bit for bit; that ``config`` is JSON and rebuilds the
+same controller; that the parameters are immutable and ``replace`` changes
+them; that the schema describes every constructor keyword; and that the tuning
+interface answers under full bounds.
 """
 
 from __future__ import annotations
 
+import inspect
+import json
 import math
 import warnings
 from collections.abc import Callable
@@ -100,6 +104,24 @@ EXAMPLES: dict[str, list[Example]] = {
     ],
 }
 
+#: the keywords each constructor took before the parameters were declared (8c24790)
+KEYWORDS: dict[str, tuple[str, ...]] = {
+    "first-order": ("Te", "K", "function", "delta", "a_M", "b_m", "b_M"),
+    "adaptive-first-order": ("Te", "K0", "Gamma", "epsilon", "mu", "a_M", "b_m", "b_M"),
+    "super-twisting": ("Te", "lam", "alpha", "p", "q", "U_M", "u1_0", "C", "b_m", "b_M", "a_M"),
+    "quasi-continuous": ("Te", "alpha", "r", "beta", "a_M", "b_m"),
+    "twisting": ("Te", "K_m", "gamma", "K1", "K2", "form", "a_M", "b_m", "b_M"),
+    "2smofc": ("Te", "K_m", "gamma", "a_M", "b_m", "b_M"),
+    "twisting-like": ("Te", "K_m", "gamma", "a_M", "b_m", "b_M"),
+    "adaptive-2smofc": ("Te", "K_m0", "gamma", "Gamma", "beta"),
+    "adaptive-twisting-like": ("Te", "K_m0", "gamma", "Gamma", "beta", "epsilon", "K_max",
+                               "a_M", "b_m", "b_M"),
+    "3smc": ("Te", "K_m", "gamma", "alpha", "mu", "a_M", "b_m", "b_M"),
+    "adaptive-3smc": ("Te", "K_m0", "gamma", "alpha", "mu", "K_mm", "Lambda", "a_M", "b_m",
+                      "b_M"),
+    "integral-twisting-like": ("Te", "K_m", "gamma", "alpha", "dphi_M"),
+}
+
 CASES = [pytest.param(cid, ex, id=f"{cid}[{ex.label}]" if ex.label else cid)
          for cid in registry.ids("controller") for ex in EXAMPLES.get(cid, [])]
 
@@ -110,6 +132,23 @@ def build(cid: str, example: Example) -> Controller:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", TheoremConditionWarning)
         return registry.get("controller", cid)(Te=TE, **example.kwargs)
+
+
+def quiet(cls: type[Controller], **kwargs: Any) -> Controller:
+    """``cls(**kwargs)`` with the theorem warnings silenced."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", TheoremConditionWarning)
+        return cls(**kwargs)
+
+
+def main_parameter(ctrl: Controller) -> str:
+    """The first declared parameter after ``Te`` (the law's main gain, or gamma)."""
+    return next(name for name in type(ctrl).parameters if name != "Te")
+
+
+def wave(ctrl: Controller) -> list[list[float]]:
+    """30 samples of a deterministic input that changes sign often."""
+    return [[math.sin(1.7 * k + j) * 3.0 for j in range(ctrl.needs)] for k in range(30)]
 
 
 def inputs(needs: int) -> st.SearchStrategy[list[list[float]]]:
@@ -203,14 +242,47 @@ def test_step_and_python_core_agree_and_info_exposes_the_signals(cid: str, examp
 @pytest.mark.parametrize(("cid", "example"), CASES)
 def test_config_rebuilds_the_same_controller(cid: str, example: Example) -> None:
     ctrl = build(cid, example)
-    config = ctrl.config
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", TheoremConditionWarning)
-        twin = type(ctrl)(**config)
+    config = json.loads(json.dumps(ctrl.config))  # as a result sidecar stores it
+    twin = quiet(type(ctrl), **config)
+    assert twin.config == ctrl.config
     np.testing.assert_array_equal(twin.params, ctrl.params)
-    samples = [[math.sin(1.7 * k + j) * 3.0 for j in range(ctrl.needs)] for k in range(30)]
+    np.testing.assert_array_equal(twin.state, ctrl.state)
+    samples = wave(ctrl)
     for a, b in zip(run(ctrl, samples), run(twin, samples), strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize(("cid", "example"), CASES)
+def test_parameters_are_immutable_and_replace_changes_them(cid: str, example: Example) -> None:
+    ctrl = build(cid, example)
+    name = main_parameter(ctrl)
+    value = getattr(ctrl, name)
+    with pytest.raises(AttributeError, match=rf"{name} cannot be assigned.*replace\({name}="):
+        setattr(ctrl, name, 2.0 * value)
+    assert getattr(ctrl, name) == value
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", TheoremConditionWarning)
+        other = ctrl.replace(**{name: 2.0 * value})
+    assert type(other) is type(ctrl) and getattr(other, name) == 2.0 * value
+    assert other.config == {**ctrl.config, name: 2.0 * value}
+    assert getattr(ctrl, name) == value  # the original is unchanged
+    # an initial gain (K0 of adaptive first-order SMC) lives in the state, not the params
+    assert not (np.array_equal(other.params, ctrl.params)
+                and np.array_equal(other.state, ctrl.state))
+    samples = wave(ctrl)
+    assert not np.array_equal(run(ctrl, samples)[0], run(other, samples)[0]), (
+        f"{cid}: {name}={2.0 * value} gives the same outputs as {name}={value}")
+
+
+@pytest.mark.parametrize("cid", registry.ids("controller"))
+def test_schema_describes_every_constructor_keyword(cid: str) -> None:
+    cls = registry.get("controller", cid)
+    schema = cls.schema()
+    assert tuple(inspect.signature(cls).parameters) == tuple(schema)
+    assert set(KEYWORDS[cid]) == set(schema), f"{cid}: the constructor keywords changed"
+    for name, entry in schema.items():
+        assert entry["meaning"].strip(), f"{cid}.{name} has no meaning"
+        assert entry["constraint"], f"{cid}.{name} states no constraint"
 
 
 @pytest.mark.parametrize(("cid", "example"), CASES)

@@ -149,3 +149,12 @@ def test_hard_constraints_raise_naming_the_parameter(kwargs, message) -> None:
     kwargs = {"Te": 0.01, **kwargs}
     with pytest.raises(ParameterError, match=message):
         QuasiContinuous(**kwargs)
+
+
+def test_default_betas_settle_into_the_config() -> None:
+    ctrl = QuasiContinuous(Te=0.01, alpha=1.0, r=3)
+    assert ctrl.config["beta"] == [1.0, 2.0]
+    assert QuasiContinuous(**ctrl.config).params.tolist() == ctrl.params.tolist()
+    with pytest.raises(ParameterError, match="has 2 values; r=2 needs r - 1 = 1"):
+        ctrl.replace(r=2)
+    assert ctrl.replace(r=2, beta=None).beta == (1.0,)

@@ -125,3 +125,15 @@ def test_hard_constraints_raise_naming_the_parameter(kwargs, message) -> None:
     kwargs = {"Te": 0.01, **kwargs}
     with pytest.raises(ParameterError, match=message):
         SuperTwisting(**kwargs)
+
+
+def test_gains_of_10_35_settle_to_lam_alpha_and_U_M_stays_optional() -> None:
+    ctrl = SuperTwisting(Te=0.01, p=0.35, q=0.07)
+    assert (ctrl.lam, ctrl.alpha, ctrl.p, ctrl.q, ctrl.U_M) == (0.35, 0.035, None, None, None)
+    assert ctrl.params.tolist() == [0.35, 0.035, math.inf, 0.01]
+    twin = SuperTwisting(**ctrl.config)
+    np.testing.assert_array_equal(twin.params, ctrl.params)
+    limited = ctrl.replace(U_M=1.0, u1_0=0.5)
+    assert limited.params[2] == 1.0 and limited.state.tolist() == [0.5]
+    with pytest.raises(AttributeError, match="replace"):
+        ctrl.lam = 1.0

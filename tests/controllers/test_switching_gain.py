@@ -253,3 +253,26 @@ def test_tau_recursion_uses_the_large_gain_time_actually_applied():
     # 10 large-gain samples applied, not the 25 planned: floor(2 alpha 10 K_M^min/K_M^max - 1) = 3
     assert ctrl.info["tau"] == pytest.approx(0.03)
     assert twisting_like_samples(25, 0, 15.0, 5.0, 5.0, 1.0, 1.0) == 10  # the planned reading
+
+
+def test_standard_gains_settle_to_the_switching_gain_form():
+    """(3.32): K1, K2 become K_m, gamma in the config, which rebuilds the same law."""
+    ctrl = Twisting(Te=0.01, K1=45.0, K2=30.0, form="standard")
+    assert {k: ctrl.config[k] for k in ("K_m", "gamma", "K1", "K2", "form")} == {
+        "K_m": 15.0, "gamma": 5.0, "K1": None, "K2": None, "form": "standard"}
+    twin = Twisting(**ctrl.config)
+    np.testing.assert_array_equal(twin.params, ctrl.params)
+    with pytest.raises(ParameterError, match="not both"):
+        ctrl.replace(K1=50.0, K2=30.0)
+    assert ctrl.replace(K_m=None, gamma=None, K1=50.0, K2=30.0).K_m == 20.0
+
+
+def test_bounds_default_b_M_to_b_m_and_are_immutable():
+    ctrl = TwistingLike(Te=0.01, **GAINS, a_M=5.0, b_m=1.0)
+    assert ctrl.bounds == TABLE_5_1 and ctrl.config["b_M"] == 1.0
+    assert ctrl.params[4:].tolist() == [5.0, 1.0, 1.0]
+    with pytest.raises(AttributeError, match=r"replace\(a_M=6.0\)"):
+        ctrl.a_M = 6.0
+    wider = ctrl.replace(b_M=2.0)
+    assert wider.bounds == Bounds(a_M=5.0, b_m=1.0, b_M=2.0) and ctrl.bounds == TABLE_5_1
+    assert SecondOrderOutputFeedback(Te=0.01, **GAINS).bounds is None

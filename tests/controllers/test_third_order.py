@@ -146,3 +146,13 @@ def test_compiled_and_python_paths_identical():
             for path in ("compiled", "python")]
     np.testing.assert_array_equal(runs[0].x, runs[1].x)
     np.testing.assert_array_equal(runs[0].info["K_m"], runs[1].info["K_m"])
+
+
+def test_constant_gain_is_the_initial_gain_of_the_shared_core():
+    ctrl = ThirdOrderSMC(Te=0.01, K_m=10.0, **SHAPE)
+    assert (ctrl.K_m0, ctrl.K_mm, ctrl.Lambda) == (10.0, 0.0, 0.0)
+    assert "K_m0" not in ctrl.config and "K_mm" not in ctrl.config
+    stronger = ctrl.replace(K_m=20.0)
+    assert stronger.params[0] == 20.0 and stronger.state[5] == 20.0 and ctrl.params[0] == 10.0
+    with pytest.raises(AttributeError, match="replace"):
+        ctrl.K_m = 20.0

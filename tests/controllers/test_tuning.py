@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 import warnings
@@ -10,6 +11,7 @@ from importlib.resources import files
 import numpy as np
 import pytest
 
+from slidingmode import registry
 from slidingmode.cli import main
 from slidingmode.controllers.adaptive_first_order import AdaptiveFirstOrderSMC
 from slidingmode.controllers.first_order import FirstOrderSMC
@@ -159,3 +161,29 @@ def test_check_command_bad_input_exits_2(tmp_path, capsys) -> None:
     run.write_text(RUN.format(lam=1.0, bounds="[bounds]\nb_m = -1.0"))
     assert main(["check", str(run)]) == 2
     assert main(["check", str(tmp_path / "missing.toml")]) == 2
+
+
+@pytest.mark.parametrize(("cid", "kwargs"), [
+    ("twisting", {"K1": 9.0, "K2": 5.0, "a_M": 5.0, "b_m": 1.0}),
+    ("2smofc", {"K_m": 15.0, "gamma": 2.5, "a_M": 5.0, "b_m": 1.0}),
+    ("twisting-like", {"K_m": 15.0, "gamma": 2.5, "a_M": 5.0, "b_m": 1.0}),
+    ("super-twisting", {"lam": 0.1, "alpha": 0.1, "C": 1.0, "b_m": 1.0, "b_M": 1.0}),
+    ("quasi-continuous", {"alpha": 0.1, "a_M": 1.0, "b_m": 1.0}),
+    ("integral-twisting-like", {"K_m": 1.1, "gamma": 2.5, "alpha": 2.0, "dphi_M": 1.0}),
+    ("adaptive-2smofc", {"K_m0": 1.0, "gamma": 5.0, "Gamma": 1.0, "beta": 0.9}),
+    ("adaptive-twisting-like", {"K_m0": 20.0, "gamma": 10.0, "Gamma": 100.0, "beta": 3.1,
+                                "epsilon": 0.5, "K_max": 200.0, "a_M": 5.0, "b_m": 1.0}),
+    ("adaptive-first-order", {"K0": 1.0, "Gamma": 1.0, "epsilon": 1e-4, "a_M": 1.0,
+                              "b_m": 1.0, "b_M": 1.0}),
+    ("3smc", {"K_m": 10.0, "gamma": 3.5, "alpha": 2.0, "mu": 1.0, "a_M": 1.0, "b_m": 1.0}),
+    ("adaptive-3smc", {"K_m0": 10.0, "gamma": 3.5, "alpha": 2.0, "mu": 1.0, "K_mm": 1.0,
+                       "Lambda": 5.0, "a_M": 1.0, "b_m": 1.0}),
+])
+def test_theorem_warnings_point_at_the_constructor_call(cid, kwargs) -> None:
+    cls = registry.get("controller", cid)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        line = inspect.currentframe().f_lineno + 1
+        cls(Te=0.01, **kwargs)
+    assert caught and all(issubclass(w.category, TheoremConditionWarning) for w in caught)
+    assert {(w.filename, w.lineno) for w in caught} == {(__file__, line)}
