@@ -63,7 +63,9 @@ class SuperTwisting(Controller):
         Sufficient: ``alpha > C/b_m`` and lambda large enough (Section 1.3.1).
     p, q : float
         The gains of (10.35), ``w = -p |sigma|^(1/2) sign(sigma) - int q/2 sign(sigma)``,
-        an alternative to ``lam, alpha`` through ``lambda = p``, ``alpha = q/2``.
+        an alternative to ``lam, alpha`` through ``lambda = p``, ``alpha = q/2``; they
+        settle to that form (the attributes and the config hold ``lam, alpha`` and
+        ``p = q = None``).
     U_M : float, optional
         Bound of the input in (1.37)-(1.38), > 0. None (the default) drops the
         branch ``|u| > U_M``, as (10.35) does.

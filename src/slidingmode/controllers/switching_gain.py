@@ -259,6 +259,8 @@ class Twisting(SwitchingGainController):
     K1, K2 : float
         The standard gains of (1.34)/(3.30), ``K1 > K2 > 0``; an alternative to
         ``K_m, gamma`` through ``K_m = K1 - K2``, ``gamma = (K1 + K2)/(K1 - K2)`` (3.32).
+        They settle to that form: the attributes and the config hold ``K_m, gamma``
+        and ``K1 = K2 = None`` (:func:`standard_gains` gives them back).
     form : {"switching-gain", "standard"}
         ``"switching-gain"``: ``u = -K_m sign(z1)`` if ``z1 z2 <= 0``, ``-gamma K_m
         sign(z1)`` if ``z1 z2 > 0`` (3.33). ``"standard"``: ``u = -K1 sign(z1) - K2
