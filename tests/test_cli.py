@@ -78,6 +78,11 @@ def test_simulate_the_packaged_example(tmp_path) -> None:
     (RUN.format(K_m=15.0).replace("dt = 0.001", "dt = 0.003"), "must be a whole multiple of dt"),
     (RUN.format(K_m=15.0).replace('"twisting"', '"twistng"'), "unknown controller 'twistng'"),
     ("Te = [oops", "malformed TOML"),
+    (RUN.format(K_m=15.0).replace('"twisting"', '"nosuch_pkg.laws:Law"'),
+     "controller.id='nosuch_pkg.laws:Law': cannot import module 'nosuch_pkg.laws' (No module "
+     "named 'nosuch_pkg')"),
+    (RUN.format(K_m=15.0).replace('"twisting"', '"tests.user_blocks:Duffing"'),
+     "controller.id='tests.user_blocks:Duffing': Duffing is a plant, not a controller"),
 ])
 def test_bad_input_exits_2_with_a_message_and_no_traceback(tmp_path, text, match) -> None:
     run = tmp_path / "run.toml"
@@ -85,7 +90,7 @@ def test_bad_input_exits_2_with_a_message_and_no_traceback(tmp_path, text, match
     proc = subprocess.run([sys.executable, "-m", "slidingmode", "simulate", str(run), "--out",
                            str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
-    assert match in proc.stderr.replace("\n", " ")
+    assert match in " ".join(proc.stderr.split())  # as one line, however the console wraps
     assert "Traceback" not in proc.stderr + proc.stdout
 
 

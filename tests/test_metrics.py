@@ -87,3 +87,11 @@ def test_summary_defaults_are_the_last_tenth_and_twice_the_steady_band() -> None
     assert summary["convergence"]["time"] == res.t[outside[-1] + 1]
     jumps = np.abs(np.diff(res.u[last, 0])).sum()
     assert summary["chattering_total_variation_u"] == pytest.approx(jumps, rel=1e-15)
+
+
+def test_the_default_window_of_a_ten_sample_run_holds_its_last_sample() -> None:
+    # 0.9 * 0.1 = 0.09000000000000001 lies past the last sample t = 0.09
+    res = simulate(PerturbedDoubleIntegrator(), Twisting(Te=0.01, K_m=15.0, gamma=5.0),
+                   Te=0.01, dt=0.001, t_final=0.1, x0=[1.0, 0.0])
+    summary = metrics.summarize(res)
+    assert summary["window"] == [0.09, 0.09] and summary["samples"] == 1

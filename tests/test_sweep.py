@@ -69,11 +69,16 @@ def test_grid_times_random_points_in_file_order(local) -> None:
     sweep, report, table, _ = local
     assert len(sweep.points) == 2 * 2 * 3 and report.chunks == 3 and report.computed == 3
     assert list(table["point"]) == list(range(12))
-    assert list(table["param.controller.K_m"]) == [10.0] * 6 + [20.0] * 6
+    # one column per swept key, named as simulate_batch names its parameter columns
+    assert list(table.columns[:6]) == ["point", "chunk", "controller.K_m", "x0", "plant.A",
+                                       "seed"]
+    assert list(table["controller.K_m"]) == [10.0] * 6 + [20.0] * 6
+    assert [list(v) for v in table["x0"][:6]] == [[10.0, 10.0]] * 3 + [[-3.0, 1.0]] * 3
     # the random sample is drawn once and repeated for every grid point
-    assert list(table["param.seed"][:3]) == list(table["param.seed"][3:6])
-    assert table["param.plant.A"].between(2.0, 6.0).all()
-    assert (table["seed"] == table["param.seed"]).all()
+    assert list(table["seed"][:3]) == list(table["seed"][3:6])
+    assert list(table["seed"]) == [p["seed"] for p in sweep.points]
+    assert table["plant.A"].between(2.0, 6.0).all()
+    assert "status" in table.columns and not any(c.startswith("param.") for c in table)
 
 
 def test_metadata_holds_the_definition_and_version(local) -> None:

@@ -21,9 +21,10 @@ from slidingmode.errors import (
     SimulationDiverged,
     TheoremConditionWarning,
 )
-from slidingmode.sim import Noise, SimResult, simulate
+from slidingmode.sim import BatchResult, Noise, SimResult, load_run, simulate, simulate_batch
 
 __all__ = [
+    "BatchResult",
     "BlockError",
     "ConfigError",
     "Noise",
@@ -35,9 +36,11 @@ __all__ = [
     "check_block",
     "controllers",
     "differentiators",
+    "load_run",
     "plants",
     "references",
     "registry",
     "schemes",
     "simulate",
+    "simulate_batch",
 ]

@@ -26,12 +26,24 @@ and its parameters), ``[noise]``, ``[limits]`` (state name -> bound on |x| that
 stops a diverging run), ``[bounds]`` (uncertainty bounds a_M, b_m, b_M, C,
 dphi_M, noise_M, read by ``slidingmode check``) and ``[metrics]`` (``window``, ``band``).
 Every error names the field, the value and what was expected.
+
+A block's ``id`` is a registered id, the name an installed package gives it
+(entry points ``slidingmode.blocks``), or ``"package.module:ClassName"`` for a
+block of your own, e.g. ``[plant] id = "mypkg.plants:Duffing"``. That module is
+imported from ``sys.path`` as Python's ``import`` would: a run file that names
+one runs that module's code, as a Python file importing it would.
+
+The sidecar of every result holds the run in this format
+(:func:`slidingmode.sim.provenance.run_record`); :func:`rebuild_run` and
+:func:`slidingmode.load_run` turn it back into a :class:`Run`.
 """
 
 from __future__ import annotations
 
 import inspect
 import tomllib
+import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -48,13 +60,15 @@ from pydantic import (
 )
 
 from slidingmode import registry
+from slidingmode._version import __version__
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.differentiators.base import Estimator
-from slidingmode.errors import ConfigError, ParameterError, UnknownBlockError
+from slidingmode.errors import ConfigError, ParameterError, SimulationDiverged, UnknownBlockError
 from slidingmode.plants.base import Plant
 from slidingmode.references import Reference
 from slidingmode.schemes.base import Scheme
+from slidingmode.sim import provenance
 from slidingmode.sim.engine import Progress, simulate
 from slidingmode.sim.noise import Noise
 from slidingmode.sim.result import SimResult
@@ -123,7 +137,7 @@ class RunConfig(BaseModel):
     dt: PositiveFloat
     t_final: PositiveFloat
     x0: list[float] = Field(min_length=1)
-    seed: int = 0
+    seed: int | None = 0
     method: Literal["rk4", "euler"] = "rk4"
     decimate: PositiveInt = 1
     record_steps: NonNegativeInt = 0
@@ -174,11 +188,12 @@ def build_block(kind: str, spec: BlockSpec, **injected: Any) -> Any:
     """
     try:
         cls = registry.get(kind, spec.id)
-    except UnknownBlockError as exc:
-        raise ConfigError(f"{kind}.id={spec.id!r}: {exc}") from None
-    sig = inspect.signature(cls.__init__)
+    except UnknownBlockError as exc:  # its message names the id too: say it once
+        reason = str(exc).removeprefix(f"{kind} id {spec.id!r}: ")
+        raise ConfigError(f"{kind}.id={spec.id!r}: {reason}") from None
+    sig = inspect.signature(cls)
     accepted = [n for n, p in sig.parameters.items()
-                if n != "self" and p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
+                if p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
     params = spec.params
     unknown = sorted(set(params) - set(accepted))
     if unknown:
@@ -214,14 +229,27 @@ class Run:
         return Bounds(**self.config.bounds.model_dump())
 
     def simulate(self, progress: Progress | None = None) -> SimResult:
-        """Run the configured loop."""
+        """Run the configured loop.
+
+        The result's ``config`` is the record :func:`~slidingmode.sim.simulate`
+        keeps of every run, with this file's ``bounds`` and ``metrics`` tables
+        (which the loop does not read) added; so is a divergence's partial result.
+        """
         cfg = self.config
-        return simulate(
-            self.plant, self.controller, Te=cfg.Te, dt=cfg.dt, t_final=cfg.t_final, x0=cfg.x0,
-            estimator=self.estimator, scheme=self.scheme, reference=self.reference,
-            noise=self.noise, seed=cfg.seed, method=cfg.method, limits=cfg.limits,
-            decimate=cfg.decimate, record_steps=cfg.record_steps, progress=progress,
-            config=cfg.model_dump(mode="json"))
+        tables = {"bounds": cfg.bounds.model_dump(mode="json"),
+                  "metrics": cfg.metrics.model_dump(mode="json")}
+        try:
+            result = simulate(
+                self.plant, self.controller, Te=cfg.Te, dt=cfg.dt, t_final=cfg.t_final,
+                x0=cfg.x0, estimator=self.estimator, scheme=self.scheme,
+                reference=self.reference, noise=self.noise, seed=cfg.seed, method=cfg.method,
+                limits=cfg.limits, decimate=cfg.decimate, record_steps=cfg.record_steps,
+                progress=progress)
+        except SimulationDiverged as exc:
+            exc.result.config |= tables
+            raise
+        result.config |= tables
+        return result
 
 
 def build(cfg: RunConfig) -> Run:
@@ -239,3 +267,24 @@ def build(cfg: RunConfig) -> Run:
         reference=optional("reference", cfg.reference),
         noise=noise,
     )
+
+
+def rebuild_run(meta: Mapping[str, Any], source: str) -> Run:
+    """The run that a result's metadata (its sidecar) records, its blocks rebuilt.
+
+    Warns with :class:`~slidingmode.sim.provenance.CodeChangedWarning` when the
+    result was made with another version of slidingmode or when the source of
+    one of its user blocks has changed since: the rebuilt run may then differ.
+    Raises :class:`ConfigError` naming ``source`` when there is no configuration.
+    """
+    data = meta.get("config")
+    if not data:
+        raise ConfigError(f"{source}: config={data!r} holds no run configuration (earlier "
+                          "versions of slidingmode wrote none for a run from Python)")
+    version = meta.get("slidingmode_version")
+    if version != __version__:
+        warnings.warn(f"{source}: the run was made with slidingmode {version}; this is "
+                      f"{__version__}: the rebuilt run may not reproduce the saved one",
+                      provenance.CodeChangedWarning, stacklevel=3)
+    provenance.warn_changed_code(meta.get("code") or {}, source)
+    return build(parse_config(provenance.decode_nonfinite(data), source))

@@ -95,8 +95,8 @@ def summarize(result: SimResult, window: Sequence[float] | None = None,
         in its steady chattering band.
     """
     t = result.t
-    if window is None:
-        window = (t[0] + 0.9 * (result.t_end - t[0]), t[-1])
+    if window is None:  # the last sample at least (0.9 t_end rounds past it in a short run)
+        window = (min(t[0] + 0.9 * (result.t_end - t[0]), t[-1]), t[-1])
     mask = window_mask(t, window)
     out: dict[str, Any] = {"window": [float(window[0]), float(window[1])],
                            "samples": int(mask.sum()), "Te": result.Te, "dt": result.dt,

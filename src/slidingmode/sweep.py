@@ -261,9 +261,10 @@ def evaluate_chunk(definition: dict[str, Any], index: int, workers: int | None =
                    ) -> pd.DataFrame:
     """Metrics of the points of chunk ``index`` of the sweep ``definition``.
 
-    Columns: ``point``, ``chunk``, ``param.<key>`` for each swept key, then
-    the metrics of :func:`~slidingmode.sim.batch.simulate_batch` (``seed`` is
-    the noise seed the run used). A pure function of its arguments: the same
+    Columns: ``point``, ``chunk``, each swept key (``controller.K_m``, ``x0``,
+    ..., the names :func:`~slidingmode.sim.batch.simulate_batch` gives its
+    parameter columns) with the point's value, then the batch's metrics
+    (``seed`` is the noise seed the run used). A pure function of its arguments: the same
     chunk gives the same table bit for bit wherever it runs. Points that share
     the loop's settings (Te, dt, duration, method, limits, metrics) run as one
     batch.
@@ -287,14 +288,16 @@ def evaluate_chunk(definition: dict[str, Any], index: int, workers: int | None =
             noise=[runs[j].noise for j in members],
             seed=[runs[j].config.seed for j in members], method=first.method,
             limits=first.limits, window=first.metrics.window, band=first.metrics.band,
-            workers=workers).metrics
-        batch.insert(0, "point", [indices[j] for j in members])
-        rows.append(batch.drop(columns="run"))
+            workers=workers)
+        # the swept keys are the parameter columns, for every chunk alike
+        metrics = batch.metrics.drop(columns=["run", *batch.parameters])
+        metrics.insert(0, "point", [indices[j] for j in members])
+        rows.append(metrics)
     table = pd.concat(rows, ignore_index=True).sort_values("point", ignore_index=True)
-    params = pd.DataFrame([{f"param.{k}": v for k, v in sweep.points[i].items()}
-                           for i in indices])
+    params = pd.DataFrame([sweep.points[i] for i in indices])
     params.insert(0, "chunk", index)
-    return pd.concat([table[["point"]], params, table.drop(columns="point")], axis=1)
+    metrics = table.drop(columns=["point", *(c for c in params if c in table)])
+    return pd.concat([table[["point"]], params, metrics], axis=1)
 
 
 def chunk_dir(out: Path) -> Path:

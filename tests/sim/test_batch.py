@@ -130,9 +130,6 @@ def failing_plant(fail_at: int, calls: list):
         state_names = ("z1", "z2")
         rhs_core = staticmethod(failing_rhs)
 
-        def __init__(self) -> None:
-            super().__init__(params=(0.0,))
-
     return Failing()
 
 

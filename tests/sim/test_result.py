@@ -17,8 +17,7 @@ from slidingmode.sim.result import load
 @pytest.fixture(scope="module")
 def result():
     return simulate(PerturbedDoubleIntegrator(), Twisting(Te=0.01, K_m=15, gamma=5), Te=0.01,
-                    dt=0.001, t_final=2.0, x0=[10.0, 10.0], seed=42, noise=Noise("uniform", 1e-4),
-                    config={"note": "test"})
+                    dt=0.001, t_final=2.0, x0=[10.0, 10.0], seed=42, noise=Noise("uniform", 1e-4))
 
 
 def test_dataframe_has_every_recorded_signal(result) -> None:
@@ -40,7 +39,8 @@ def test_save_round_trips_with_sidecar(result, tmp_path, suffix) -> None:
     pd.testing.assert_frame_equal(df, result.to_dataframe(), check_exact=True,
                                   check_dtype=False)
     assert meta["slidingmode_version"] == __version__
-    assert meta["seed"] == 42 and meta["config"] == {"note": "test"} and meta["Te"] == 0.01
+    assert meta["seed"] == 42 and meta["Te"] == 0.01
+    assert meta["config"] == json.loads(json.dumps(result.config))  # the run's record
     assert json.loads((tmp_path / "run.json").read_text())["names"]["x"] == ["z1", "z2"]
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["run.json", f"run.{suffix}"])
 

@@ -3,6 +3,7 @@
 from slidingmode.sim.batch import BatchResult, simulate_batch
 from slidingmode.sim.engine import simulate
 from slidingmode.sim.noise import Noise
-from slidingmode.sim.result import SimResult, load
+from slidingmode.sim.result import SimResult, load, load_run
 
-__all__ = ["BatchResult", "Noise", "SimResult", "load", "simulate", "simulate_batch"]
+__all__ = ["BatchResult", "Noise", "SimResult", "load", "load_run", "simulate",
+           "simulate_batch"]

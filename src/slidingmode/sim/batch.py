@@ -17,7 +17,7 @@ import os
 import queue
 import threading
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
@@ -30,7 +30,7 @@ from slidingmode.errors import ParameterError
 from slidingmode.plants.base import Plant
 from slidingmode.references import Reference
 from slidingmode.schemes.base import Scheme
-from slidingmode.sim import kernel
+from slidingmode.sim import kernel, provenance
 from slidingmode.sim.engine import Loop, Window, Workspace, drive, initial_state, prepare
 from slidingmode.sim.noise import Noise
 from slidingmode.sim.result import SimResult
@@ -54,10 +54,14 @@ class BatchResult:
         One row per run, in run order (see :func:`simulate_batch` for the columns).
     trajectories : list of SimResult or None
         The decimated trajectory of every run, when ``decimate`` was given.
+    parameters : list of str
+        The columns of ``metrics`` that hold the parameters varied across the runs
+        (``controller.K_m``, ``plant.A``, ``x0``, ...).
     """
 
     metrics: pd.DataFrame
     trajectories: list[SimResult] | None = None
+    parameters: list[str] = field(default_factory=list)
 
 
 def default_workers() -> int:
@@ -201,13 +205,33 @@ def simulate_batch(
     Returns
     -------
     BatchResult
-        ``metrics`` has one row per run: ``run``, ``seed``, ``status`` (``"ok"``
-        or ``"diverged"``), ``t_end`` (time reached), ``diverged_state``, for
-        every sliding variable, state, control and controller signal
-        ``{group}.{name}.{mean_abs,std,rms,max_abs}`` over the window (as
-        :func:`slidingmode.metrics.signal_stats`; NaN for a diverged run),
-        ``convergence_time``, ``total_variation_u`` (of the first control over
-        the window) and ``x_final.{name}``.
+        ``metrics`` has one row per run, with the columns
+
+        - ``run`` (its index) and ``seed`` (-1 for None);
+        - the parameters that differ between the runs, one column each, named
+          by their dotted key in the run file format (``controller.K_m``,
+          ``plant.A``, ``controller.id``, ``noise.amplitude``, ``x0``, ...) and
+          taken from each block's ``config``; none when every run is the same.
+          ``BatchResult.parameters`` lists them;
+        - ``status`` (``"ok"`` or ``"diverged"``), ``t_end`` (the time reached:
+          the end of the run, or the time of the divergence) and
+          ``diverged_state`` (``""`` for a run that did not diverge);
+        - ``{group}.{name}.{mean_abs,std,rms,max_abs}`` of every sliding
+          variable (``s``), state (``x``), control (``u``) and controller
+          signal (``info``) over the samples of the window, as
+          :func:`slidingmode.metrics.signal_stats` computes them (NaN for a
+          diverged run);
+        - ``convergence_time``: the first sample time after which
+          ``|s[0]| <= band`` at every sample of the run (0.0 when it never leaves
+          the band, inf when it is outside at the last sample, NaN without
+          ``band`` or for a diverged run);
+        - ``total_variation_u``: the sum of ``|u_{k+1} - u_k|`` of the first
+          control over the window (NaN for a diverged run);
+        - ``x_final.{name}``: the state at ``t_end``.
+
+        ``metrics.attrs`` holds the ``window`` (first and last sample time) and
+        the ``band``. Each trajectory's ``config`` is its run's record, as
+        :func:`~slidingmode.sim.simulate` keeps it.
     """
     x0_arr = np.atleast_2d(np.asarray(x0, dtype=np.float64))
     single = (Plant, Controller, Estimator, Scheme, Reference, Noise, int, np.integer)
@@ -231,7 +255,10 @@ def simulate_batch(
         "workers", workers, minimum=1)
 
     loops: dict[tuple[int, ...], Loop] = {}
+    codes: dict[tuple[int, ...], dict[str, Any]] = {}
     runs: list[tuple[Loop, np.ndarray, np.ndarray, np.ndarray]] = []
+    records: list[dict[str, Any]] = []
+    run_codes: list[dict[str, Any]] = []
     for i in range(n_runs):
         key = tuple(id(b) for b in (plants[i], controllers[i], estimators[i], schemes[i],
                                     references[i], noises[i]))
@@ -243,12 +270,23 @@ def simulate_batch(
                 reference=references[i], noise=noises[i], method=method, limits=limits,
                 path=path)
         loop = loops[key]
+        blocks = {"plant": plants[i], "controller": controllers[i], "estimator": estimators[i],
+                  "scheme": schemes[i], "reference": references[i]}
+        if key not in codes:
+            codes[key] = provenance.code_digests(blocks.values())
+        run_codes.append(codes[key])
+        records.append(provenance.run_record(
+            blocks, noise=noises[i], Te=Te, dt=dt, t_final=t_final, x0=x0s[i], seed=seeds[i],
+            method=method, decimate=decimate or 1, record_steps=0,
+            limits=provenance.finite_limits(loop.plant.state_names, loop.limits)))
         controllers[i].reset()
         loop.scheme.reset()
         runs.append((loop, loop.estimator.state.copy(), loop.scheme.state.copy(),
                      controllers[i].state.copy()))
     first, stop = window_samples(runs[0][0].Te, runs[0][0].n_samples, window)
     win = Window(first, stop, band_value)
+    # the metrics' seed column already holds the seed
+    columns = {k: v for k, v in provenance.varied(records).items() if k != "seed"}
 
     def one(i: int) -> tuple[dict, SimResult | None]:
         loop, est_state, scheme_state, ctrl_state = runs[i]
@@ -257,12 +295,15 @@ def simulate_batch(
         x = x0s[i].copy()
         status = drive(loop, ws, x, seeds[i])
         row = {"run": i, "seed": -1 if seeds[i] is None else int(seeds[i])}
+        row |= {name: values[i] for name, values in columns.items()}
         row |= _metrics_row(loop, ws, x, status, band_value)
         if decimate is None:
             return row, None
         ok = status[0] == kernel.OK
         n_filled = loop.n_samples if ok else int(status[1]) + 1
-        return row, ws.result(loop, x, n_filled, row["t_end"], not ok, seeds[i], None)
+        result = ws.result(loop, x, n_filled, row["t_end"], not ok, seeds[i], records[i])
+        result.code = run_codes[i]
+        return row, result
 
     rows: list[dict | None] = [None] * n_runs
     trajectories: list[SimResult | None] = [None] * n_runs
@@ -301,4 +342,5 @@ def simulate_batch(
     metrics = pd.DataFrame(rows)
     metrics.attrs["window"] = [first * runs[0][0].Te, (stop - 1) * runs[0][0].Te]
     metrics.attrs["band"] = None if band is None else band_value
-    return BatchResult(metrics, trajectories if decimate is not None else None)  # type: ignore[arg-type]
+    return BatchResult(metrics, trajectories if decimate is not None else None,  # type: ignore[arg-type]
+                       list(columns))

@@ -23,7 +23,7 @@ from slidingmode.errors import ParameterError, SimulationDiverged
 from slidingmode.plants.base import Plant
 from slidingmode.references import N_DERIVATIVES, Reference, Sines
 from slidingmode.schemes.base import LinearScheme, Scheme
-from slidingmode.sim import kernel
+from slidingmode.sim import kernel, provenance
 from slidingmode.sim.noise import Noise, quantize
 from slidingmode.sim.result import SimResult
 
@@ -321,7 +321,6 @@ def simulate(
     record_steps: int = 0,
     path: str = "auto",
     progress: Progress | None = None,
-    config: Mapping[str, Any] | None = None,
 ) -> SimResult:
     """Run the sampled-data loop of ``plant`` under ``controller`` from ``x0``.
 
@@ -355,8 +354,15 @@ def simulate(
         pure-Python loop (same arithmetic, slower).
     progress : callable, optional
         Called as ``progress(done_samples, total_samples)`` after each chunk.
-    config : mapping, optional
-        The configuration to store in the result (and its sidecar).
+
+    Returns
+    -------
+    SimResult
+        The recorded trajectory. Its ``config`` is the run in the format of a
+        run file (:func:`slidingmode.sim.provenance.run_record`: every block's
+        id and full config, noise, seed, Te, dt, t_final, x0, method, limits)
+        and its ``code`` the digests of the source of user blocks, so
+        ``result.run_config().simulate()`` repeats the run bit for bit.
     """
     loop = prepare(plant, controller, Te=Te, dt=dt, t_final=t_final, estimator=estimator,
                    scheme=scheme, reference=reference, noise=noise, method=method,
@@ -364,6 +370,13 @@ def simulate(
     decimate = validation.integer("decimate", decimate, minimum=1)
     record_steps = validation.integer("record_steps", record_steps, minimum=0)
     x = initial_state(plant, x0)
+    blocks = {"plant": plant, "controller": controller, "estimator": estimator,
+              "scheme": scheme, "reference": reference}
+    record = provenance.run_record(
+        blocks, noise=noise, Te=Te, dt=dt, t_final=t_final, x0=x, seed=seed, method=method,
+        decimate=decimate, record_steps=record_steps,
+        limits=provenance.finite_limits(plant.state_names, loop.limits))
+    code = provenance.code_digests(blocks.values())
     controller.reset()
     loop.scheme.reset()
     ws = Workspace(loop, loop.estimator.state, loop.scheme.state, controller.state,
@@ -373,7 +386,10 @@ def simulate(
     info = ws.signal["info"]
     controller._info[: info.size] = info[: controller._info.size]
     if status == kernel.DIVERGED:
-        partial = ws.result(loop, x, int(k_fail) + 1, float(t_fail), True, seed, config)
+        partial = ws.result(loop, x, int(k_fail) + 1, float(t_fail), True, seed, record)
+        partial.code = code
         raise SimulationDiverged(float(t_fail), plant.state_names[int(i_fail)],
                                  float(value), float(loop.limits[int(i_fail)]), partial)
-    return ws.result(loop, x, loop.n_samples, loop.n_samples * Te, False, seed, config)
+    result = ws.result(loop, x, loop.n_samples, loop.n_samples * Te, False, seed, record)
+    result.code = code
+    return result

@@ -11,9 +11,13 @@ import numpy as np
 
 from slidingmode._version import __version__
 from slidingmode.atomic import write_json, write_with
+from slidingmode.errors import ConfigError
+from slidingmode.sim import provenance
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from slidingmode.config import Run
 
 GROUPS = ("x", "y", "z", "s", "u", "w", "r")
 
@@ -32,6 +36,11 @@ class SimResult:
 
     ``step_t``/``step_x`` hold the state at integration steps when recording of
     steps was asked for. ``x_final`` is the state at ``t_end``.
+
+    ``config`` is the run in the format of a run file (every block's id and
+    full config, noise, seed, Te, dt, t_final, x0, method, limits) and ``code``
+    the sha256 of the source file of each module of a user block
+    (:mod:`slidingmode.sim.provenance`); :meth:`run_config` rebuilds the run.
     """
 
     t: np.ndarray
@@ -54,6 +63,7 @@ class SimResult:
     step_x: np.ndarray | None = None
     diverged: bool = False
     path: str = "compiled"
+    code: dict[str, dict[str, str | None]] = field(default_factory=dict)
 
     def column(self, group: str, name: str) -> np.ndarray:
         """One recorded signal, e.g. ``column("s", "sigma")`` or ``column("info", "K")``."""
@@ -91,7 +101,11 @@ class SimResult:
         return pd.DataFrame(cols)
 
     def metadata(self) -> dict[str, Any]:
-        """What the JSON sidecar holds: configuration, package version, seed, grid."""
+        """What the JSON sidecar holds: configuration, code digests, package version, seed, grid.
+
+        Non-finite numbers of the configuration are written as the strings
+        ``"inf"``, ``"-inf"`` and ``"nan"`` (JSON has no such numbers).
+        """
         return {
             "slidingmode_version": __version__,
             "seed": self.seed,
@@ -101,8 +115,21 @@ class SimResult:
             "diverged": self.diverged,
             "path": self.path,
             "names": {k: list(v) for k, v in self.names.items()},
-            "config": self.config,
+            "config": provenance.encode_nonfinite(self.config),
+            "code": self.code,
         }
+
+    def run_config(self) -> Run:
+        """The run that made this result, its blocks rebuilt from ``config``.
+
+        ``run_config().simulate()`` repeats the run bit for bit. Rebuilding
+        imports the modules of user blocks and warns with
+        :class:`~slidingmode.sim.provenance.CodeChangedWarning` when one of
+        their source files has changed since.
+        """
+        from slidingmode.config import rebuild_run
+
+        return rebuild_run(self.metadata(), "this result")
 
     def save(self, path: str | Path, format: str | None = None) -> Path:
         """Write the samples to Parquet or CSV, and ``<path>.json`` beside it.
@@ -128,11 +155,39 @@ def sidecar_path(path: str | Path) -> Path:
     return Path(path).with_suffix(".json")
 
 
+def read_metadata(path: str | Path) -> dict[str, Any]:
+    """The sidecar of the trajectory saved at ``path``.
+
+    Raises :class:`~slidingmode.errors.ConfigError` naming the sidecar when it
+    cannot be read or is not JSON.
+    """
+    sidecar = sidecar_path(path)
+    try:
+        return json.loads(sidecar.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ConfigError(f"{sidecar}: cannot read the sidecar of {path} ({exc.strerror})"
+                          ) from None
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"{sidecar}: malformed JSON: {exc}") from None
+
+
 def load(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Read a saved trajectory and its sidecar: ``(DataFrame, metadata)``."""
     import pandas as pd
 
     path = Path(path)
     df = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
-    meta = json.loads(sidecar_path(path).read_text(encoding="utf-8"))
-    return df, meta
+    return df, read_metadata(path)
+
+
+def load_run(path: str | Path) -> Run:
+    """The run that wrote the trajectory saved at ``path``, from its sidecar.
+
+    ``load_run(path).simulate()`` repeats the saved run bit for bit; see
+    :meth:`SimResult.run_config`. Raises
+    :class:`~slidingmode.errors.ConfigError` naming the sidecar when it cannot
+    be read or holds no run configuration.
+    """
+    from slidingmode.config import rebuild_run
+
+    return rebuild_run(read_metadata(path), str(sidecar_path(path)))

@@ -1,0 +1,195 @@
+"""What a result records of its run: the run configuration and the code of user blocks.
+
+:func:`run_record` writes the run in the format of a run file
+(:class:`slidingmode.config.RunConfig`): every block as its id and its full
+``config``, then noise, sampling, duration, initial state, seed, integrator,
+recording and limits. :func:`simulate` and :func:`simulate_batch` store it
+in each :class:`~slidingmode.sim.result.SimResult`, so a run from Python and
+one from a run file leave the same record, and
+:meth:`~slidingmode.sim.result.SimResult.run_config` rebuilds the run from it.
+
+The code of a user block (a class whose module is not part of slidingmode)
+is not part of the package's version, so :func:`code_digests` records the
+sha256 of each such module's source file; rebuilding a run warns with
+:class:`CodeChangedWarning` when a file no longer has that digest.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import math
+import sys
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from slidingmode import registry
+from slidingmode.sim.noise import Noise
+
+#: the block tables of a run, in the order of a run file
+BLOCK_KINDS = ("plant", "controller", "estimator", "scheme", "reference")
+
+#: how a non-finite number is written in a sidecar (JSON has none; TOML spells them so)
+NONFINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
+
+
+class CodeChangedWarning(UserWarning):
+    """The source of a user block differs from the one a saved run was made with."""
+
+
+def block_entry(kind: str, block: Any) -> dict[str, Any] | None:
+    """The table of ``block`` in a run file: its id and its full config (None for no block)."""
+    if block is None:
+        return None
+    return {"id": registry.id_of(kind, type(block)), **block.config}
+
+
+def finite_limits(state_names: Sequence[str], limits: np.ndarray) -> dict[str, float] | None:
+    """The ``[limits]`` table of the divergence limits ``limits`` (inf: no limit)."""
+    table = {n: float(b) for n, b in zip(state_names, limits, strict=True) if math.isfinite(b)}
+    return table or None
+
+
+def run_record(blocks: Mapping[str, Any], *, noise: Noise | None, Te: float, dt: float,
+               t_final: float, x0: Sequence[float], seed: int | None, method: str,
+               decimate: int, record_steps: int, limits: Mapping[str, float] | None,
+               ) -> dict[str, Any]:
+    """The run configuration of one run, as a run file would give it.
+
+    Parameters
+    ----------
+    blocks : mapping of str to block or None
+        The block of each of :data:`BLOCK_KINDS` as passed to the loop (None
+        where the loop's default serves).
+    noise, Te, dt, t_final, x0, seed, method, decimate, record_steps
+        As passed to :func:`~slidingmode.sim.simulate` (``x0`` checked).
+    limits : mapping, optional
+        The finite divergence limits by state name (:func:`finite_limits`).
+
+    Returns
+    -------
+    dict
+        The keys of :class:`slidingmode.config.RunConfig` but ``bounds`` and
+        ``metrics`` (read by ``check`` and the metrics, not by the loop), in
+        its order.
+    """
+    return {
+        **{kind: block_entry(kind, blocks.get(kind)) for kind in BLOCK_KINDS},
+        "noise": (noise or Noise()).config(),
+        "Te": float(Te), "dt": float(dt), "t_final": float(t_final),
+        "x0": [float(v) for v in x0],
+        "seed": None if seed is None else int(seed),
+        "method": method, "decimate": int(decimate), "record_steps": int(record_steps),
+        "limits": None if limits is None else dict(limits),
+    }
+
+
+def _digest(path: str | None) -> str | None:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else None
+    except OSError:
+        return None
+
+
+def _user_module(name: str) -> bool:
+    return name not in ("builtins", "slidingmode") and not name.startswith("slidingmode.")
+
+
+def code_digests(blocks: Iterable[Any]) -> dict[str, dict[str, str | None]]:
+    """``{module: {"file": path, "sha256": digest}}`` of the modules of user blocks.
+
+    Every class in the method resolution order of each block that is defined
+    outside slidingmode counts (a user's base class too). ``sha256`` is None
+    for a module without a readable source file (a class typed at a prompt).
+    """
+    out: dict[str, dict[str, str | None]] = {}
+    for block in blocks:
+        if block is None:
+            continue
+        for klass in type(block).__mro__:
+            name = klass.__module__
+            if _user_module(name) and name not in out:
+                path = getattr(sys.modules.get(name), "__file__", None)
+                out[name] = {"file": path, "sha256": _digest(path)}
+    return out
+
+
+def warn_changed_code(code: Mapping[str, Mapping[str, Any]], source: str) -> None:
+    """Warn with :class:`CodeChangedWarning` for each module whose source has changed.
+
+    ``code`` is what :func:`code_digests` recorded; the modules are imported
+    (rebuilding the blocks imports them anyway).
+    """
+    for name, held in code.items():
+        try:
+            module = importlib.import_module(name)
+        except ImportError:
+            continue  # rebuilding the block names the module that cannot be imported
+        path = getattr(module, "__file__", None)
+        now = _digest(path)
+        if held.get("sha256") != now:
+            warnings.warn(
+                f"{source}: the run was made with module {name} of sha256 "
+                f"{held.get('sha256')} ({held.get('file')}); {path} now has sha256 {now}: "
+                "the rebuilt run may not reproduce the saved one", CodeChangedWarning,
+                stacklevel=3)
+
+
+def _map_leaves(value: Any, fn: Any) -> Any:
+    """``value`` (JSON-like data) with ``fn`` applied to every leaf."""
+    if isinstance(value, Mapping):
+        return {k: _map_leaves(v, fn) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_map_leaves(v, fn) for v in value]
+    return fn(value)
+
+
+def _encode(leaf: Any) -> Any:
+    if isinstance(leaf, float) and not math.isfinite(leaf):
+        return "nan" if leaf != leaf else ("inf" if leaf > 0 else "-inf")
+    return leaf
+
+
+def encode_nonfinite(value: Any) -> Any:
+    """``value`` with each non-finite float written as ``"inf"``, ``"-inf"`` or ``"nan"``."""
+    return _map_leaves(value, _encode)
+
+
+def decode_nonfinite(value: Any) -> Any:
+    """The inverse of :func:`encode_nonfinite` (those three strings become floats)."""
+    return _map_leaves(value, lambda leaf: NONFINITE.get(leaf, leaf)
+                       if isinstance(leaf, str) else leaf)
+
+
+def flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{"controller": {"K_m": 15.0}}`` -> ``{"controller.K_m": 15.0}``: the dotted keys
+    of a sweep file. Lists, None and empty tables are values."""
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        if isinstance(value, Mapping) and value:
+            out |= flatten(value, f"{prefix}{key}.")
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Equal as JSON data (NaN equals NaN; a tuple its list)."""
+    return a == b or json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+
+
+def varied(records: Sequence[Mapping[str, Any]]) -> dict[str, list[Any]]:
+    """The dotted keys of ``records`` whose values differ between them, in first-seen order,
+    with every record's value (None where a record has no such key)."""
+    flat = [flatten(r) for r in records]
+    out: dict[str, list[Any]] = {}
+    for key in dict.fromkeys(k for f in flat for k in f):
+        values = [f.get(key) for f in flat]
+        if not all(_same(values[0], v) for v in values[1:]):
+            out[key] = values
+    return out
