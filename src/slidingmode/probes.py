@@ -67,7 +67,16 @@ class Probe(np.ndarray):
         return None  # numpy handles other keys (and raises for the wrong ones)
 
     def __getitem__(self, key: Any) -> Any:
-        self._indices(key, "reads")
+        indices = self._indices(key, "reads")
+        if isinstance(key, slice):
+            # a slice is a view that keeps checking and marks the parent's entries
+            assert indices is not None
+            part = np.ndarray.__getitem__(self, key)
+            part.where = self.where
+            part.arg = Arg(f"{self.arg.name}[{indices.start}:{indices.stop}]", self.arg.role,
+                           part.view(np.ndarray), self.arg.hint)
+            part.written = self.written[key]
+            return part
         return np.ndarray.__getitem__(self.view(np.ndarray), key)
 
     def __setitem__(self, key: Any, value: Any) -> None:
