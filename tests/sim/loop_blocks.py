@@ -8,6 +8,7 @@ from numba import njit
 
 from slidingmode.compiled import compiled
 from slidingmode.controllers.base import Controller
+from slidingmode.params import Param
 from slidingmode.plants.base import Plant
 
 
@@ -22,8 +23,10 @@ class ConstantInput(Controller):
     needs: ClassVar[int] = 1
     core = staticmethod(constant_core)
 
-    def __init__(self, *, Te: float, c: float) -> None:
-        super().__init__(Te=Te, params=(c,), c=c)
+    c = Param("the constant input")
+
+    def pack(self) -> tuple[float]:
+        return (self.c,)
 
 
 @njit(cache=True)
@@ -41,8 +44,8 @@ class SampleTimeInput(Controller):
     info_names: ClassVar[tuple[str, ...]] = ("calls",)
     core = staticmethod(sample_time_core)
 
-    def __init__(self, *, Te: float) -> None:
-        super().__init__(Te=Te, params=(0.0,), state0=(0.0,))
+    def initial_state(self) -> tuple[float]:
+        return (0.0,)
 
 
 @compiled
@@ -57,9 +60,6 @@ class ReciprocalInput(Controller):
     needs: ClassVar[int] = 1
     core = staticmethod(reciprocal_core)
 
-    def __init__(self, *, Te: float) -> None:
-        super().__init__(Te=Te, params=(0.0,))
-
 
 @njit(cache=True)
 def blow_up_rhs(t, x, w, p, dx):
@@ -72,9 +72,6 @@ class BlowUp(Plant):
 
     state_names: ClassVar[tuple[str, ...]] = ("x",)
     rhs_core = staticmethod(blow_up_rhs)
-
-    def __init__(self) -> None:
-        super().__init__(params=(0.0,))
 
 
 def plain_pdi_rhs(t, x, w, p, dx):
@@ -91,5 +88,8 @@ class PlainPythonDoubleIntegrator(Plant):
     state_names: ClassVar[tuple[str, ...]] = ("z1", "z2")
     rhs_core = staticmethod(plain_pdi_rhs)
 
-    def __init__(self, A: float = 5.0, omega: float = 0.6283185307179586) -> None:
-        super().__init__(params=(A, omega, 1.0))
+    A = Param("perturbation amplitude", default=5.0)
+    omega = Param("perturbation pulsation", default=0.6283185307179586, unit="rad/s")
+
+    def pack(self) -> tuple[float, float, float]:
+        return (self.A, self.omega, 1.0)
