@@ -59,7 +59,8 @@ class Controller(Block, abstract=True):
     signal_groups = ("info_names",)
     core_arguments = MappingProxyType({"core": "(t, s, p, st, info, u)"})
 
-    Te = Param("sampling period of the controller", unit="s", check=positive)
+    Te = Param("sampling period Te of the controller (Assumption 2.2.2)", unit="s",
+               check=positive)
 
     @classmethod
     def check_class(cls) -> None:

@@ -86,7 +86,7 @@ class FirstOrderSMC(Controller):
     K = Param("gain K of (1.18); (1.20) asks K > a_M / b_m", check=positive)
     function = Param("switching function: sign (1.18), sat (1.26), atan (1.27), tanh (1.28)",
                      default="sign", check=one_of(*SWITCHING_FUNCTIONS))
-    delta = Param("boundary-layer width of the smooth functions", default=0.01,
+    delta = Param("boundary-layer width of the smooth functions (1.26)-(1.28)", default=0.01,
                   check=positive)
     a_M = Param("bound |a| <= a_M of (1.9), for the theorem check", default=None,
                 check=nonnegative)
