@@ -255,6 +255,8 @@ def simulate_batch(
         "workers", workers, minimum=1)
 
     loops: dict[tuple[int, ...], Loop] = {}
+    # each block's table once (runs share block objects), each combination's user code
+    entries: dict[tuple[str, int], dict[str, Any] | None] = {}
     codes: dict[tuple[int, ...], dict[str, Any]] = {}
     runs: list[tuple[Loop, np.ndarray, np.ndarray, np.ndarray]] = []
     records: list[dict[str, Any]] = []
@@ -272,11 +274,15 @@ def simulate_batch(
         loop = loops[key]
         blocks = {"plant": plants[i], "controller": controllers[i], "estimator": estimators[i],
                   "scheme": schemes[i], "reference": references[i]}
+        for kind, block in blocks.items():
+            if (kind, id(block)) not in entries:
+                entries[kind, id(block)] = provenance.block_entry(kind, block)
         if key not in codes:
             codes[key] = provenance.code_digests(blocks.values())
         run_codes.append(codes[key])
         records.append(provenance.run_record(
-            blocks, noise=noises[i], Te=Te, dt=dt, t_final=t_final, x0=x0s[i], seed=seeds[i],
+            {kind: entries[kind, id(block)] for kind, block in blocks.items()},
+            noise=noises[i], Te=Te, dt=dt, t_final=t_final, x0=x0s[i], seed=seeds[i],
             method=method, decimate=decimate or 1, record_steps=0,
             limits=provenance.finite_limits(loop.plant.state_names, loop.limits)))
         controllers[i].reset()

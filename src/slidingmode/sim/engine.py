@@ -373,8 +373,8 @@ def simulate(
     blocks = {"plant": plant, "controller": controller, "estimator": estimator,
               "scheme": scheme, "reference": reference}
     record = provenance.run_record(
-        blocks, noise=noise, Te=Te, dt=dt, t_final=t_final, x0=x, seed=seed, method=method,
-        decimate=decimate, record_steps=record_steps,
+        provenance.block_tables(blocks), noise=noise, Te=Te, dt=dt, t_final=t_final, x0=x,
+        seed=seed, method=method, decimate=decimate, record_steps=record_steps,
         limits=provenance.finite_limits(plant.state_names, loop.limits))
     code = provenance.code_digests(blocks.values())
     controller.reset()

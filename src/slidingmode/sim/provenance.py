@@ -34,6 +34,9 @@ from slidingmode.sim.noise import Noise
 #: the block tables of a run, in the order of a run file
 BLOCK_KINDS = ("plant", "controller", "estimator", "scheme", "reference")
 
+#: the noise table of a run without noise
+NO_NOISE = Noise().config()
+
 #: how a non-finite number is written in a sidecar (JSON has none; TOML spells them so)
 NONFINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
 
@@ -55,17 +58,23 @@ def finite_limits(state_names: Sequence[str], limits: np.ndarray) -> dict[str, f
     return table or None
 
 
-def run_record(blocks: Mapping[str, Any], *, noise: Noise | None, Te: float, dt: float,
-               t_final: float, x0: Sequence[float], seed: int | None, method: str,
+def block_tables(blocks: Mapping[str, Any]) -> dict[str, dict[str, Any] | None]:
+    """The table of each of :data:`BLOCK_KINDS` for the blocks passed to the loop
+    (None where none was passed and the loop's default serves)."""
+    return {kind: block_entry(kind, blocks.get(kind)) for kind in BLOCK_KINDS}
+
+
+def run_record(tables: Mapping[str, dict[str, Any] | None], *, noise: Noise | None, Te: float,
+               dt: float, t_final: float, x0: Sequence[float], seed: int | None, method: str,
                decimate: int, record_steps: int, limits: Mapping[str, float] | None,
                ) -> dict[str, Any]:
     """The run configuration of one run, as a run file would give it.
 
     Parameters
     ----------
-    blocks : mapping of str to block or None
-        The block of each of :data:`BLOCK_KINDS` as passed to the loop (None
-        where the loop's default serves).
+    tables : mapping
+        The table of each of :data:`BLOCK_KINDS` (:func:`block_tables`); kept,
+        not copied, so that the records of runs with the same blocks share them.
     noise, Te, dt, t_final, x0, seed, method, decimate, record_steps
         As passed to :func:`~slidingmode.sim.simulate` (``x0`` checked).
     limits : mapping, optional
@@ -79,8 +88,8 @@ def run_record(blocks: Mapping[str, Any], *, noise: Noise | None, Te: float, dt:
         its order.
     """
     return {
-        **{kind: block_entry(kind, blocks.get(kind)) for kind in BLOCK_KINDS},
-        "noise": (noise or Noise()).config(),
+        **tables,
+        "noise": dict(NO_NOISE) if noise is None else noise.config(),
         "Te": float(Te), "dt": float(dt), "t_final": float(t_final),
         "x0": [float(v) for v in x0],
         "seed": None if seed is None else int(seed),
@@ -166,15 +175,21 @@ def decode_nonfinite(value: Any) -> Any:
                        if isinstance(leaf, str) else leaf)
 
 
-def flatten(table: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+def _flatten(table: Mapping[str, Any], prefix: str,
+             done: dict[tuple[str, int], dict[str, Any]]) -> dict[str, Any]:
     """``{"controller": {"K_m": 15.0}}`` -> ``{"controller.K_m": 15.0}``: the dotted keys
-    of a sweep file. Lists, None and empty tables are values."""
+    of a sweep file; lists, None and empty tables are values. ``done`` holds the
+    tables flattened so far by key and identity: a table that many records share
+    (the blocks of a batch) is flattened once."""
     out: dict[str, Any] = {}
     for key, value in table.items():
+        name = f"{prefix}{key}"
         if isinstance(value, Mapping) and value:
-            out |= flatten(value, f"{prefix}{key}.")
+            if (name, id(value)) not in done:
+                done[name, id(value)] = _flatten(value, f"{name}.", done)
+            out |= done[name, id(value)]
         else:
-            out[f"{prefix}{key}"] = value
+            out[name] = value
     return out
 
 
@@ -186,7 +201,8 @@ def _same(a: Any, b: Any) -> bool:
 def varied(records: Sequence[Mapping[str, Any]]) -> dict[str, list[Any]]:
     """The dotted keys of ``records`` whose values differ between them, in first-seen order,
     with every record's value (None where a record has no such key)."""
-    flat = [flatten(r) for r in records]
+    done: dict[tuple[str, int], dict[str, Any]] = {}
+    flat = [_flatten(r, "", done) for r in records]
     out: dict[str, list[Any]] = {}
     for key in dict.fromkeys(k for f in flat for k in f):
         values = [f.get(key) for f in flat]
