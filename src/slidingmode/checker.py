@@ -38,13 +38,16 @@ def _call(block: Any, core: str, t: float | None, *args: Arg) -> dict[str, np.nd
     return checked_call(block_name(block, core), getattr(type(block), core), t, args)
 
 
-def _plant_draw(plant: Plant, x: np.ndarray | None) -> Draw:
-    center = np.zeros(plant.n_states) if x is None else np.asarray(x, dtype=np.float64)
+def _near(center: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A random point within about 1 % of ``center`` (and 0.01 of zero)."""
+    noise = rng.standard_normal((2, center.size))
+    return center * (1.0 + 1e-2 * noise[0]) + 1e-2 * noise[1]
 
+
+def _plant_draw(plant: Plant, center: np.ndarray) -> Draw:
     def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         t = float(rng.uniform(0.0, 10.0))
-        xs = center * (1.0 + 1e-2 * rng.standard_normal(center.size)) + 1e-2 * (
-            rng.standard_normal(center.size))
+        xs = _near(center, rng)
         w = rng.standard_normal(plant.n_inputs)
         p = Arg("p", PARAMS, plant.params)
         out = _call(plant, "rhs_core", t, Arg("x", INPUT, xs), Arg("w", INPUT, w), p,
@@ -71,10 +74,10 @@ def _controller_draw(ctrl: Controller) -> Draw:
     return draw
 
 
-def _estimator_draw(est: Estimator, n_measured: int) -> Draw:
+def _estimator_draw(est: Estimator, y_center: np.ndarray) -> Draw:
     def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         return _call(est, "core", float(rng.uniform(0.0, 10.0)),
-                     Arg("y", INPUT, rng.standard_normal(n_measured)),
+                     Arg("y", INPUT, _near(y_center, rng)),
                      Arg("p", PARAMS, est.params), Arg("st", STATE, carried["st"]),
                      Arg("z", OUTPUT, np.zeros(len(est.output_names)), "the estimates"))
 
@@ -90,10 +93,10 @@ def _reference_draw(ref: Reference) -> Draw:
     return draw
 
 
-def _scheme_draw(scheme: Scheme, n_z: int, n_controls: int, n_inputs: int) -> Draw:
+def _scheme_draw(scheme: Scheme, z_center: np.ndarray, n_controls: int, n_inputs: int) -> Draw:
     def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         t = float(rng.uniform(0.0, 10.0))
-        z = Arg("z", INPUT, rng.standard_normal(n_z))
+        z = Arg("z", INPUT, _near(z_center, rng))
         r = Arg("r", INPUT, rng.standard_normal(N_DERIVATIVES))
         p = Arg("p", PARAMS, scheme.params)
         out = _call(scheme, "sliding_core", t, z, r, p, Arg("st", STATE, carried["st"]),
@@ -106,6 +109,26 @@ def _scheme_draw(scheme: Scheme, n_z: int, n_controls: int, n_inputs: int) -> Dr
         return out
 
     return draw
+
+
+def _state_center(block: Any, x: Any) -> np.ndarray:
+    """The plant state the draws are taken around: ``x``, or zero."""
+    if not isinstance(block, Plant):
+        return np.zeros(0) if x is None else np.asarray(x, dtype=np.float64)
+    if x is None:
+        return np.zeros(block.n_states)
+    center = np.asarray(x, dtype=np.float64).ravel()
+    if center.size != block.n_states:
+        raise ParameterError(f"x has {center.size} values; the plant has {block.n_states} "
+                             f"states ({', '.join(block.state_names)})")
+    return center
+
+
+def _measured(plant: Plant | None, n_channels: int) -> tuple[str, ...]:
+    """The measured channels' names: the plant's, or y (y0, y1, ...) without one."""
+    if plant is not None:
+        return tuple(plant.output_names or plant.state_names)
+    return ("y",) if n_channels == 1 else tuple(f"y{c}" for c in range(n_channels))
 
 
 def _sequence(draw: Draw, state0: np.ndarray, draws: int, seed: int) -> list[np.ndarray]:
@@ -134,9 +157,10 @@ def check_block(block: Any, *, plant: Plant | None = None,
         they give its dimensions; the estimator, none by default, its
         estimates); ``plant`` also gives an estimator its measured channels.
     x : array_like, optional
-        A plant state around which the plant's states are drawn (within 1 %);
-        zero by default. Give one inside the physical domain for plants that
-        have one (positive pressures, say).
+        The plant state that the inputs are drawn around (within about 1 %):
+        the plant's states, and the measurement ``h(x)`` (and its estimates)
+        that an estimator or a scheme reads; zero by default. Give one inside
+        the physical domain of plants that have one (positive pressures, say).
     draws : int
         Number of random inputs (each call of each core is one draw).
     seed : int
@@ -149,33 +173,35 @@ def check_block(block: Any, *, plant: Plant | None = None,
     """
     block = copy.deepcopy(block)  # binding and stepping must not touch the caller's block
     state0 = getattr(block, "state", np.zeros(1)).copy()
+    x_center = _state_center(plant if plant is not None else block, x)
+    y_center = (np.zeros(getattr(block, "channel", 0) + 1) if plant is None
+                else plant.measure(0.0, x_center))
     if isinstance(block, Plant):
-        draw, cores = _plant_draw(block, x), ["rhs_core", "measure_core", "project_core"]
+        draw, cores = _plant_draw(block, x_center), ["rhs_core", "measure_core", "project_core"]
     elif isinstance(block, Controller):
         draw, cores = _controller_draw(block), ["core"]
         state0 = block._state0.copy()
     elif isinstance(block, Estimator):
-        n_channels = getattr(block, "channel", 0) + 1
-        measured = tuple(plant.output_names or plant.state_names) if plant else (
-            ("y",) if n_channels == 1 else tuple(f"y{c}" for c in range(n_channels)))
-        block.bind(measured)
-        y0 = np.random.default_rng(seed).standard_normal(len(measured))
-        state0 = _call(block, "reset_core", None, Arg("y0", INPUT, y0),
+        block.bind(_measured(plant, y_center.size))
+        state0 = _call(block, "reset_core", None, Arg("y0", INPUT, y_center),
                        Arg("p", PARAMS, block.params), Arg("st", STATE, block.state))["st"]
-        draw, cores = _estimator_draw(block, len(measured)), ["reset_core", "core"]
+        draw, cores = _estimator_draw(block, y_center), ["reset_core", "core"]
     elif isinstance(block, Reference):
         draw, cores = _reference_draw(block), ["core"]
     elif isinstance(block, Scheme):
         if plant is None or controller is None:
             raise ParameterError("check_block(scheme) needs plant= and controller=: they give "
                                  "the scheme's dimensions")
-        estimates = tuple(plant.output_names or plant.state_names)
+        z_center, estimates = y_center, _measured(plant, y_center.size)
         if estimator is not None:
-            estimates = copy.deepcopy(estimator).bind(estimates)
+            est = copy.deepcopy(estimator)
+            estimates = est.bind(estimates)
+            est.reset(y_center)
+            z_center = est.step(0.0, y_center)
         block.bind(estimates, controller.needs, controller.n_controls, plant.input_names)
         block.reset()
         state0 = block.state.copy()
-        draw = _scheme_draw(block, len(estimates), controller.n_controls, plant.n_inputs)
+        draw = _scheme_draw(block, z_center, controller.n_controls, plant.n_inputs)
         cores = ["sliding_core", "actuate_core"]
     else:
         raise ParameterError(f"block={block!r} must be a Plant, Controller, Estimator, Scheme "
