@@ -272,9 +272,10 @@ def build(cfg: RunConfig) -> Run:
 def rebuild_run(meta: Mapping[str, Any], source: str) -> Run:
     """The run that a result's metadata (its sidecar) records, its blocks rebuilt.
 
-    Warns with :class:`~slidingmode.sim.provenance.CodeChangedWarning` when the
-    result was made with another version of slidingmode or when the source of
-    one of its user blocks has changed since: the rebuilt run may then differ.
+    Warns with :class:`~slidingmode.sim.provenance.ReproducibilityWarning` when the
+    result was made with another version of slidingmode, when the source of one
+    of its user blocks has changed since or when its noise had no seed: the
+    rebuilt run may then differ.
     Raises :class:`ConfigError` naming ``source`` when there is no configuration.
     """
     data = meta.get("config")
@@ -285,6 +286,11 @@ def rebuild_run(meta: Mapping[str, Any], source: str) -> Run:
     if version != __version__:
         warnings.warn(f"{source}: the run was made with slidingmode {version}; this is "
                       f"{__version__}: the rebuilt run may not reproduce the saved one",
-                      provenance.CodeChangedWarning, stacklevel=3)
+                      provenance.ReproducibilityWarning, stacklevel=3)
     provenance.warn_changed_code(meta.get("code") or {}, source)
-    return build(parse_config(provenance.decode_nonfinite(data), source))
+    cfg = parse_config(provenance.decode_nonfinite(data), source)
+    if cfg.seed is None and cfg.noise.kind != "none":
+        warnings.warn(f"{source}: seed=None: the run drew its noise from fresh entropy; the "
+                      "rebuilt run draws other noise", provenance.ReproducibilityWarning,
+                      stacklevel=3)
+    return build(cfg)

@@ -6,6 +6,7 @@ import hashlib
 import importlib
 import inspect
 import json
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -286,15 +287,37 @@ def test_a_changed_user_module_or_version_is_reported_when_rebuilding(tmp_path,
         warnings.simplefilter("error")
         load_run(path)  # unchanged: no warning
     module.write_text(USER_MODULE + "\n# edited\n")
-    with pytest.warns(provenance.CodeChangedWarning,
+    with pytest.warns(provenance.ReproducibilityWarning,
                       match=r"run.json: the run was made with module my_oscillator of sha256 "):
         load_run(path)
     meta = json.loads(path.with_suffix(".json").read_text())
     meta["slidingmode_version"], meta["code"] = "0.0.1", {}
     path.with_suffix(".json").write_text(json.dumps(meta))
-    with pytest.warns(provenance.CodeChangedWarning, match=r"made with slidingmode 0.0.1"):
+    with pytest.warns(provenance.ReproducibilityWarning, match=r"made with slidingmode 0.0.1"):
         load_run(path)
     monkeypatch.delitem(sys.modules, "my_oscillator")
+
+
+def test_a_run_with_noise_and_no_seed_warns_that_it_cannot_be_repeated() -> None:
+    res = run(loop_twisting() | {"seed": None}, t_final=0.1)
+    assert res.config["seed"] is None
+    with pytest.warns(provenance.ReproducibilityWarning, match=r"seed=None: the run drew its "
+                      r"noise from fresh entropy"):
+        res.run_config()
+    quiet = run(loop_twisting() | {"seed": None, "noise": None}, t_final=0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert_same_run(quiet, quiet.run_config().simulate())  # no noise: nothing to repeat
+
+
+def test_the_readme_example_holds(tmp_path, monkeypatch) -> None:
+    readme = (Path(__file__).parents[2] / "README.md").read_text(encoding="utf-8")
+    example = re.search(r"## Python example\n\n```python\n(.*?)```", readme, re.S).group(1)
+    monkeypatch.chdir(tmp_path)
+    exec(compile(example, "README.md", "exec"), {})  # its own assert: rebuilt bit for bit
+    meta = json.loads((tmp_path / "twisting.json").read_text())
+    assert meta["config"]["controller"]["id"] == "twisting" and meta["seed"] == 1
+    assert meta["config"]["noise"]["kind"] == "uniform"
 
 
 def test_load_run_names_a_sidecar_it_cannot_use(tmp_path) -> None:

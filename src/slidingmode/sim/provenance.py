@@ -11,7 +11,7 @@ one from a run file leave the same record, and
 The code of a user block (a class whose module is not part of slidingmode)
 is not part of the package's version, so :func:`code_digests` records the
 sha256 of each such module's source file; rebuilding a run warns with
-:class:`CodeChangedWarning` when a file no longer has that digest.
+:class:`ReproducibilityWarning` when a file no longer has that digest.
 """
 
 from __future__ import annotations
@@ -41,8 +41,10 @@ NO_NOISE = Noise().config()
 NONFINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
 
 
-class CodeChangedWarning(UserWarning):
-    """The source of a user block differs from the one a saved run was made with."""
+class ReproducibilityWarning(UserWarning):
+    """A rebuilt run may not reproduce the saved one: it was made with another
+    version of slidingmode, a user block's source has changed since, or its
+    noise had no seed."""
 
 
 def block_entry(kind: str, block: Any) -> dict[str, Any] | None:
@@ -129,7 +131,7 @@ def code_digests(blocks: Iterable[Any]) -> dict[str, dict[str, str | None]]:
 
 
 def warn_changed_code(code: Mapping[str, Mapping[str, Any]], source: str) -> None:
-    """Warn with :class:`CodeChangedWarning` for each module whose source has changed.
+    """Warn with :class:`ReproducibilityWarning` for each module whose source has changed.
 
     ``code`` is what :func:`code_digests` recorded; the modules are imported
     (rebuilding the blocks imports them anyway).
@@ -145,7 +147,7 @@ def warn_changed_code(code: Mapping[str, Mapping[str, Any]], source: str) -> Non
             warnings.warn(
                 f"{source}: the run was made with module {name} of sha256 "
                 f"{held.get('sha256')} ({held.get('file')}); {path} now has sha256 {now}: "
-                "the rebuilt run may not reproduce the saved one", CodeChangedWarning,
+                "the rebuilt run may not reproduce the saved one", ReproducibilityWarning,
                 stacklevel=3)
 
 

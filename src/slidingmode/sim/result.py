@@ -124,8 +124,9 @@ class SimResult:
 
         ``run_config().simulate()`` repeats the run bit for bit. Rebuilding
         imports the modules of user blocks and warns with
-        :class:`~slidingmode.sim.provenance.CodeChangedWarning` when one of
-        their source files has changed since.
+        :class:`~slidingmode.sim.provenance.ReproducibilityWarning` when one of
+        their source files has changed since, the package version differs or
+        the run had noise but no seed (see :func:`slidingmode.config.rebuild_run`).
         """
         from slidingmode.config import rebuild_run
 
