@@ -15,10 +15,12 @@ from numba.core.registry import CPUDispatcher
 
 import slidingmode
 
-# compiled functions that allocate arrays, or take functions as arguments, keep
-# numba's runtime (they are not called by the loop at every sample)
-RUNTIME_NEEDED = {"slidingmode.differentiators.offline.run_differentiator",
-                  "slidingmode.sim.kernel.run_samples"}
+# compiled functions that allocate arrays keep numba's runtime (they are not
+# called by the loop at every sample)
+RUNTIME_NEEDED = {"slidingmode.differentiators.offline.run_differentiator"}
+# the integrator steps take the plant's function as an argument and are inlined
+# into the loop, whose cache holds them
+INLINED = {f"slidingmode.sim.integrators.{name}" for name in ("rk4_step", "euler_step")}
 
 
 def package_dispatchers() -> dict[str, CPUDispatcher]:
@@ -42,7 +44,7 @@ def test_the_package_has_compiled_block_functions() -> None:
 
 def test_every_block_function_is_cached_and_compiled_without_reference_counting() -> None:
     plain = sorted(name for name, fn in package_dispatchers().items()
-                   if name not in RUNTIME_NEEDED
+                   if name not in RUNTIME_NEEDED | INLINED
                    and (fn.targetoptions.get("_nrt") is not False
                         or fn.targetoptions.get("error_model") != "numpy"
                         or type(fn._cache).__name__ != "FunctionCache"))
@@ -54,3 +56,5 @@ def test_the_exceptions_exist_and_keep_the_runtime() -> None:
     for name in RUNTIME_NEEDED:
         assert name in names, f"{name} is listed as needing numba's runtime but is gone"
         assert names[name].targetoptions.get("_nrt", True) is not False
+    for name in INLINED:
+        assert names[name].targetoptions.get("inline") == "always", name

@@ -24,10 +24,11 @@ from slidingmode.plants.base import Plant
 from slidingmode.references import N_DERIVATIVES, Reference, Sines
 from slidingmode.schemes.base import LinearScheme, Scheme
 from slidingmode.sim import kernel, provenance
+from slidingmode.sim.integrators import INTEGRATORS, Integrator
 from slidingmode.sim.noise import Noise, quantize
 from slidingmode.sim.result import SimResult
 
-METHODS = {"rk4": kernel.RK4, "euler": kernel.EULER}
+METHODS = INTEGRATORS
 PATHS = ("auto", "compiled", "python")
 CHUNK_SAMPLES = 1 << 15
 
@@ -77,8 +78,8 @@ def _limits(plant: Plant, limits: Mapping[str, float] | Sequence[float] | None) 
 class Loop:
     """A validated closed loop, its blocks bound to each other, ready for the kernel.
 
-    ``run`` is the kernel over the data arguments of
-    :func:`slidingmode.sim.kernel.run_samples` (compiled, or the pure-Python loop).
+    ``run`` is the loop of :mod:`slidingmode.sim.kernel` for these blocks, sizes and
+    integrator (compiled, or the pure-Python loop), over the kernel's argument packs.
     """
 
     plant: Plant
@@ -91,12 +92,12 @@ class Loop:
     dt: float
     m_sub: int
     n_samples: int
-    method: int
+    integrator: Integrator
     limits: np.ndarray
     quant: np.ndarray
     names: dict[str, tuple[str, ...]]
     compiled: bool
-    run: Callable[..., tuple[int, int, int, float, float]]
+    run: Callable[..., kernel.Status]
 
     @property
     def finite_limits(self) -> np.ndarray:
@@ -156,12 +157,13 @@ def prepare(
         plain = [getattr(fn, "__qualname__", repr(fn)) for fn in blocks if not is_compiled(fn)]
         raise ParameterError(f"path='compiled' needs compiled blocks; plain Python: {plain}")
     use_compiled = compiled and path != "python"
-    sizes = {g: len(names[g]) for g in ("x", "y", "z", "s", "u", "w", "r")}
-    run = (kernel.compiled_loop(blocks, sizes) if use_compiled
-           else kernel.python_loop([python_version(fn) for fn in blocks]))
+    sizes = {g: len(names[g]) for g in kernel.SIZES}
+    integrator = METHODS[method]
+    run = (kernel.compiled_loop(blocks, sizes, integrator) if use_compiled
+           else kernel.python_loop([python_version(fn) for fn in blocks], sizes, integrator))
     return Loop(plant=plant, controller=controller, estimator=estimator, scheme=scheme,
                 reference=reference, noise=noise, Te=Te, dt=dt, m_sub=m_sub,
-                n_samples=n_samples, method=METHODS[method], limits=_limits(plant, limits),
+                n_samples=n_samples, integrator=integrator, limits=_limits(plant, limits),
                 quant=noise.steps(len(measured)), names=names, compiled=use_compiled, run=run)
 
 
@@ -238,19 +240,22 @@ class Workspace:
         self.watch[kernel.WATCH_LAST_OUT] = -1.0
 
     def advance(self, loop: Loop, x: np.ndarray, k: int, k_stop: int,
-                noise: np.ndarray) -> tuple[int, int, int, float, float]:
-        """Run the kernel over samples ``k <= . < k_stop`` (see ``run_samples``)."""
+                noise: np.ndarray) -> kernel.Status:
+        """Run the kernel over samples ``k <= . < k_stop`` (see :mod:`slidingmode.sim.kernel`)."""
         sig, rec = self.signal, self.rec
         return loop.run(
-            loop.plant.params, loop.estimator.params, self.est_state, loop.reference.params,
-            loop.scheme.params, self.scheme_state, loop.controller.params, self.ctrl_state,
-            x, k, k_stop, loop.Te, loop.dt, loop.m_sub, loop.method,
-            noise, loop.quant, loop.finite_limits,
-            sig["y"], sig["z"], sig["r"], sig["s"], sig["u"], sig["w"], sig["info"],
-            self.decimate, rec["t"], rec["x"], rec["y"], rec["z"], rec["s"], rec["u"], rec["w"],
-            rec["r"], rec["info"],
-            self.record_steps, self.st_t, self.st_x,
-            self.window.first, self.window.stop, self.window.band, self.stats, self.watch,
+            x, k, k_stop, noise,
+            kernel.Settings(loop.Te, loop.dt, loop.m_sub, loop.quant, loop.finite_limits),
+            kernel.Params(loop.plant.params, loop.estimator.params, loop.reference.params,
+                          loop.scheme.params, loop.controller.params),
+            kernel.States(self.est_state, self.scheme_state, self.ctrl_state),
+            kernel.Signals(sig["y"], sig["z"], sig["r"], sig["s"], sig["u"], sig["w"],
+                           sig["info"]),
+            kernel.Records(self.decimate, rec["t"], rec["x"], rec["y"], rec["z"], rec["s"],
+                           rec["u"], rec["w"], rec["r"], rec["info"],
+                           self.record_steps, self.st_t, self.st_x),
+            kernel.Stats(self.window.first, self.window.stop, self.window.band, self.stats,
+                         self.watch),
         )
 
     def result(self, loop: Loop, x: np.ndarray, n_filled: int, t_end: float, diverged: bool,

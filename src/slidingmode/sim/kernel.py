@@ -1,4 +1,4 @@
-"""The sampled-data loop, one compiled function.
+"""The sampled-data loop, written once as a template and built three ways.
 
 Every sample ``k`` at ``t_k = k Te``:
 
@@ -7,48 +7,55 @@ Every sample ``k`` at ``t_k = k Te``:
     s = sliding(t_k, z, r(t_k))          sigma and the derivatives the controller needs
     u = controller(t_k, s)               sampled control
     w = actuate(t_k, z, r, u)            actuator map
-    x <- m fixed steps of RK4 (or Euler) of dt with w held (zero-order hold)
+    x <- m fixed steps of dt with w held (zero-order hold; slidingmode.sim.integrators)
 
 Because ``w`` only changes at sample instants, no integration step crosses a
 discontinuity: no event detection is needed and runs are bit-for-bit repeatable.
-The block functions are the first arguments of :func:`run_samples`, so numba
-compiles one specialised loop per combination of blocks.
-``run_samples.py_func`` with plain-Python block functions is the pure-Python
-path; it computes the same arithmetic.
 
-Numba's on-disk cache cannot key a function on dispatcher arguments (the cache
-index misses in every new process), so :func:`compiled_loop` writes, once per
-combination, a small module that imports the block functions as globals and
-holds the loop of :func:`run_samples` (its source, taken at run time, minus the
-block arguments) as a ``cache=True`` function of arrays and numbers only: its
-cache hits in the next process.
+:data:`TEMPLATE` is the one source of the loop: a module whose placeholders
+take the imports of the block functions and the integrator step (as globals
+named after :data:`BLOCK_ARGS` and ``integrator_step``) and the loop's array
+sizes as literal constants, so that the small loops over states and signals
+unroll. The loop's arguments are packed in the named tuples below. From the
+filled text:
+
+* :func:`compiled_loop` writes a module, once per combination of blocks,
+  sizes and integrator (:mod:`slidingmode.codegen`), whose ``run`` is compiled
+  with ``cache=True``: numba's disk cache cannot key a function on dispatcher
+  arguments nor cache a closure, but it caches a module's function of arrays
+  and numbers, so the next process loads it;
+* :func:`generic_loop` executes the text with the compiled blocks bound
+  (blocks without a source file to key a disk cache on): compiled once per
+  process;
+* :func:`python_loop` executes it with the plain-Python blocks bound and heap
+  arrays for the stack's: the pure-Python path, the same arithmetic.
 """
 
 from __future__ import annotations
 
-import ast
 import functools
-import inspect
-import math
+import hashlib
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
+from numba.np.arrayobj import populate_array
 
 from slidingmode import codegen
-
-RK4 = 0
-EULER = 1
+from slidingmode.sim.integrators import Integrator
 
 OK = 0
 DIVERGED = 1
 
-# The block functions, in the order run_samples takes them.
+# The block functions, in the order the builders take them.
 BLOCK_ARGS = ("plant_rhs", "plant_measure", "plant_project", "est_step", "ref_eval",
               "sliding", "actuate", "ctrl_step")
+# The signal groups whose sizes the loop is specialised to.
+SIZES = ("x", "y", "z", "s", "u", "w", "r", "info")
 
 # Columns of the streaming statistics (one row per watched signal).
 STAT_COUNT, STAT_MEAN, STAT_M2, STAT_SUM_ABS, STAT_SUM_SQ, STAT_MAX_ABS = range(6)
@@ -57,48 +64,141 @@ N_STATS = 6
 WATCH_LAST_OUT, WATCH_TV, WATCH_U_PREV = range(3)
 N_WATCH = 3
 
+Status = tuple[int, int, int, float, float]
 
-# no disk cache: its key holds per-process dispatcher types; the error model of
-# the blocks (slidingmode.compiled), so that every compiled path divides alike
-@njit(nogil=True, error_model="numpy")
-def run_samples(
-    plant_rhs, plant_measure, plant_project, est_step, ref_eval, sliding, actuate, ctrl_step,
-    pp, ep, est_state, rp, sp, sst, cp, cst,
-    x, k_start, k_stop, Te, dt, m_sub, method,
-    noise, quant, limit,
-    y, z, r, s, u, w, info,
-    rec_every, rec_t, rec_x, rec_y, rec_z, rec_s, rec_u, rec_w, rec_r, rec_info,
-    step_every, st_t, st_x,
-    stat_from, stat_to, band, stats, watch,
-):
-    """Advance the loop over samples ``k_start <= k < k_stop``; ``x`` is updated in place.
 
-    ``noise[k - k_start]`` is added to the measurement of sample ``k``. The run
-    stops with ``DIVERGED`` at the first step with ``not |x_i| <= limit_i``; the
-    limits are finite, so an infinite or NaN state stops it too. Samples with
-    ``k % rec_every == 0`` are written at row ``k // rec_every`` of the ``rec_*``
-    arrays; when ``step_every > 0``, the state after global integration step ``g``
-    is written at row ``g // step_every`` when ``g % step_every == 0``.
+class Settings(NamedTuple):
+    """The fixed numbers of a loop: sample period, step, steps per sample, the
+    sensor's quantization steps and the divergence limits (finite)."""
 
-    Streaming metrics: for ``stat_from <= k < stat_to``, each of the signals
-    ``(s..., x..., u..., info...)`` (row ``i`` of ``stats``) gets its count,
-    running mean and sum of squared deviations (Welford), sum of ``|.|``, sum of
-    squares and max ``|.|``; ``watch`` keeps the last sample with
-    ``|s_0| > band`` and the total variation of ``u_0`` over the window.
+    Te: float
+    dt: float
+    m_sub: int
+    quant: np.ndarray
+    limit: np.ndarray
 
-    Returns
-    -------
-    status, k, i, t, value
-        ``status`` is ``OK`` or ``DIVERGED``; for a divergence, the sample ``k``,
-        the state index ``i``, the time ``t`` of the step and the offending value.
+
+class Params(NamedTuple):
+    """Every block's parameter array."""
+
+    plant: np.ndarray
+    estimator: np.ndarray
+    reference: np.ndarray
+    scheme: np.ndarray
+    controller: np.ndarray
+
+
+class States(NamedTuple):
+    """The state arrays of the blocks with memory, updated in place."""
+
+    estimator: np.ndarray
+    scheme: np.ndarray
+    controller: np.ndarray
+
+
+class Signals(NamedTuple):
+    """The signals of the current sample (``r`` = (r, r', r'', r'''))."""
+
+    y: np.ndarray
+    z: np.ndarray
+    r: np.ndarray
+    s: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    info: np.ndarray
+
+
+class Records(NamedTuple):
+    """The recorded samples and integration steps.
+
+    Sample ``k`` with ``k % every == 0`` is written at row ``k // every`` of the
+    signal arrays; when ``step_every > 0``, the state after global integration
+    step ``g`` is written at row ``g // step_every`` when ``g % step_every == 0``.
     """
-    n = x.size
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    xt = np.empty(n)
-    n_info = stats.shape[0] - s.size - n - u.size
+
+    every: int
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    s: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    r: np.ndarray
+    info: np.ndarray
+    step_every: int
+    step_t: np.ndarray
+    step_x: np.ndarray
+
+
+class Stats(NamedTuple):
+    """Streaming metrics over the samples ``first <= k < stop``.
+
+    Each of the signals ``(s..., x..., u..., info...)`` (row ``i`` of ``table``)
+    gets its count, running mean and sum of squared deviations (Welford), sum of
+    ``|.|``, sum of squares and max ``|.|``; ``watch`` keeps the last sample with
+    ``|s_0| > band`` and the total variation of ``u_0`` over the window.
+    """
+
+    first: int
+    stop: int
+    band: float
+    table: np.ndarray
+    watch: np.ndarray
+
+
+TEMPLATE = '''\
+"""The sampled-data loop for one combination of blocks, filled in from
+slidingmode.sim.kernel.TEMPLATE; safe to delete."""
+
+import math
+
+from slidingmode.sim.kernel import (
+    DIVERGED,
+    OK,
+    STAT_COUNT,
+    STAT_M2,
+    STAT_MAX_ABS,
+    STAT_MEAN,
+    STAT_SUM_ABS,
+    STAT_SUM_SQ,
+    WATCH_LAST_OUT,
+    WATCH_TV,
+    WATCH_U_PREV,
+)
+{imports}
+
+# the loop's array sizes: its small loops over states and signals then unroll
+N_X = {x}
+N_Y = {y}
+N_Z = {z}
+N_S = {s}
+N_U = {u}
+N_W = {w}
+N_R = {r}
+N_INFO = {info}
+
+
+def run(x, k_start, k_stop, noise, settings, params, states, signals, records, stats):
+    """Advance the loop over samples k_start <= k < k_stop; x is updated in place.
+
+    noise[k - k_start] is added to the measurement of sample k. The run stops
+    with DIVERGED at the first step with not |x_i| <= limit_i; the limits are
+    finite, so an infinite or NaN state stops it too. Returns (status, k, i, t,
+    value): for a divergence, the sample k, the state index i, the time t of the
+    step and the offending value.
+    """
+    Te, dt, m_sub, quant, limit = (settings.Te, settings.dt, settings.m_sub, settings.quant,
+                                   settings.limit)
+    pp, ep, rp, sp, cp = (params.plant, params.estimator, params.reference, params.scheme,
+                          params.controller)
+    est_state, sst, cst = states.estimator, states.scheme, states.controller
+    y, z, r, s, u, w, info = (signals.y, signals.z, signals.r, signals.s, signals.u,
+                              signals.w, signals.info)
+    rec_every, step_every = records.every, records.step_every
+    table, watch = stats.table, stats.watch
+    # the integrator's scratch arrays
+    work = ({work},)
     # the next recorded sample and its row: a counter, not a division per sample
     row = (k_start + rec_every - 1) // rec_every
     next_rec = row * rec_every
@@ -106,7 +206,7 @@ def run_samples(
         t = k * Te
         # sensor
         plant_measure(t, x, pp, y)
-        for i in range(y.size):
+        for i in range(N_Y):
             yi = y[i] + noise[k - k_start, i]
             if quant[i] > 0.0:
                 yi = quant[i] * math.floor(yi / quant[i] + 0.5)
@@ -117,176 +217,175 @@ def run_samples(
         ctrl_step(t, s, cp, cst, info, u)
         actuate(t, z, r, u, sp, sst, w)
         if k == next_rec:
-            rec_t[row] = t
-            for i in range(n):
-                rec_x[row, i] = x[i]
-            for i in range(y.size):
-                rec_y[row, i] = y[i]
-            for i in range(z.size):
-                rec_z[row, i] = z[i]
-            for i in range(s.size):
-                rec_s[row, i] = s[i]
-            for i in range(u.size):
-                rec_u[row, i] = u[i]
-            for i in range(w.size):
-                rec_w[row, i] = w[i]
-            for i in range(r.size):
-                rec_r[row, i] = r[i]
-            for i in range(rec_info.shape[1]):
-                rec_info[row, i] = info[i]
+            records.t[row] = t
+            for i in range(N_X):
+                records.x[row, i] = x[i]
+            for i in range(N_Y):
+                records.y[row, i] = y[i]
+            for i in range(N_Z):
+                records.z[row, i] = z[i]
+            for i in range(N_S):
+                records.s[row, i] = s[i]
+            for i in range(N_U):
+                records.u[row, i] = u[i]
+            for i in range(N_W):
+                records.w[row, i] = w[i]
+            for i in range(N_R):
+                records.r[row, i] = r[i]
+            for i in range(N_INFO):
+                records.info[row, i] = info[i]
             row += 1
             next_rec += rec_every
-        if abs(s[0]) > band:
+        if abs(s[0]) > stats.band:
             watch[WATCH_LAST_OUT] = k
-        if stat_from <= k < stat_to:
-            for i in range(stats.shape[0]):
-                if i < s.size:
+        if stats.first <= k < stats.stop:
+            for i in range(N_S + N_X + N_U + N_INFO):
+                if i < N_S:
                     v = s[i]
-                elif i < s.size + n:
-                    v = x[i - s.size]
-                elif i < s.size + n + u.size:
-                    v = u[i - s.size - n]
+                elif i < N_S + N_X:
+                    v = x[i - N_S]
+                elif i < N_S + N_X + N_U:
+                    v = u[i - N_S - N_X]
                 else:
-                    v = info[i - stats.shape[0] + n_info]
-                c = stats[i, STAT_COUNT] + 1.0
-                delta = v - stats[i, STAT_MEAN]
-                stats[i, STAT_COUNT] = c
-                stats[i, STAT_MEAN] += delta / c
-                stats[i, STAT_M2] += delta * (v - stats[i, STAT_MEAN])
-                stats[i, STAT_SUM_ABS] += abs(v)
-                stats[i, STAT_SUM_SQ] += v * v
-                if abs(v) > stats[i, STAT_MAX_ABS]:
-                    stats[i, STAT_MAX_ABS] = abs(v)
-            if k > stat_from:
+                    v = info[i - N_S - N_X - N_U]
+                c = table[i, STAT_COUNT] + 1.0
+                delta = v - table[i, STAT_MEAN]
+                table[i, STAT_COUNT] = c
+                table[i, STAT_MEAN] += delta / c
+                table[i, STAT_M2] += delta * (v - table[i, STAT_MEAN])
+                table[i, STAT_SUM_ABS] += abs(v)
+                table[i, STAT_SUM_SQ] += v * v
+                if abs(v) > table[i, STAT_MAX_ABS]:
+                    table[i, STAT_MAX_ABS] = abs(v)
+            if k > stats.first:
                 watch[WATCH_TV] += abs(u[0] - watch[WATCH_U_PREV])
             watch[WATCH_U_PREV] = u[0]
         # zero-order hold of w over [t_k, t_k + Te)
         for j in range(m_sub):
             tj = t + j * dt
-            if method == RK4:
-                plant_rhs(tj, x, w, pp, k1)
-                for i in range(n):
-                    xt[i] = x[i] + 0.5 * dt * k1[i]
-                plant_rhs(tj + 0.5 * dt, xt, w, pp, k2)
-                for i in range(n):
-                    xt[i] = x[i] + 0.5 * dt * k2[i]
-                plant_rhs(tj + 0.5 * dt, xt, w, pp, k3)
-                for i in range(n):
-                    xt[i] = x[i] + dt * k3[i]
-                plant_rhs(tj + dt, xt, w, pp, k4)
-                for i in range(n):
-                    x[i] = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            else:
-                plant_rhs(tj, x, w, pp, k1)
-                for i in range(n):
-                    x[i] = x[i] + dt * k1[i]
+            integrator_step(plant_rhs, tj, dt, x, w, pp, work)
             plant_project(tj + dt, x, pp)
-            for i in range(n):
+            for i in range(N_X):
                 if not (abs(x[i]) <= limit[i]):  # limit is finite: also fails for inf, NaN
                     return DIVERGED, k, i, tj + dt, x[i]
             if step_every > 0:
                 g = k * m_sub + j + 1
                 if g % step_every == 0:
                     st_row = g // step_every
-                    st_t[st_row] = tj + dt
-                    for i in range(n):
-                        st_x[st_row, i] = x[i]
+                    records.step_t[st_row] = tj + dt
+                    for i in range(N_X):
+                        records.step_x[st_row, i] = x[i]
     return OK, k_stop, -1, k_stop * Te, 0.0
+'''
+
+#: numba options of the loop: it releases the GIL (simulate_batch's threads run
+#: it at once); the blocks' error model and, as it allocates nothing, no
+#: reference counting (slidingmode.compiled): its array arguments then cost no
+#: atomic operations and the loop compiles to less code
+LOOP_OPTIONS: dict[str, Any] = {"nogil": True, "error_model": "numpy", "_nrt": False}
 
 
 @intrinsic
-def stack_empty(typingctx, size):
-    """Pointer to ``size`` float64 on the stack of the calling compiled function.
+def stack_array(typingctx, size):
+    """A C-contiguous array of ``size`` float64 on the stack of the calling compiled function.
 
-    ``size`` must be a literal. Used by the generated entries (with
-    ``numba.carray``) for the integrator's work arrays: on the stack, LLVM keeps
-    them in registers, which heap arrays that might alias ``x`` prevent.
+    ``size`` must be a literal. Used by the loop for the integrator's work
+    arrays: on the stack, LLVM keeps them in registers, which heap arrays that
+    might alias ``x`` prevent. No runtime owns it (``numba.carray`` would need
+    one), so the loop compiles without reference counting.
     """
     if not isinstance(size, types.IntegerLiteral):
         return None
     n = size.literal_value
+    array = types.Array(types.float64, 1, "C")
 
     def codegen(context, builder, sig, args):
-        return cgutils.alloca_once(builder, context.get_value_type(types.float64), size=n)
+        item = context.get_value_type(types.float64)
+        itemsize = context.get_constant(types.intp, context.get_abi_sizeof(item))
+        out = context.make_array(array)(context, builder)
+        populate_array(out, data=cgutils.alloca_once(builder, item, size=n),
+                       shape=[context.get_constant(types.intp, n)], strides=[itemsize],
+                       itemsize=itemsize, meminfo=None)
+        return out._getvalue()
 
-    return types.CPointer(types.float64)(size), codegen
-
-
-class _FixedSizes(ast.NodeTransformer):
-    """Specialise the loop's source to one loop's array sizes.
-
-    ``NAME.size`` becomes the literal size of that array (the small loops over
-    states and signals then unroll) and ``np.empty(n)`` a stack array of the
-    ``n`` states.
-    """
-
-    def __init__(self, sizes: Mapping[str, int]) -> None:
-        self.sizes = dict(sizes)
-
-    def visit_Attribute(self, node: ast.Attribute) -> ast.AST:
-        if isinstance(node.value, ast.Name) and node.value.id in self.sizes and node.attr == "size":
-            return ast.Constant(self.sizes[node.value.id])
-        return self.generic_visit(node)
-
-    def visit_Call(self, node: ast.Call) -> ast.AST:
-        if ast.unparse(node) == "np.empty(n)":
-            n = self.sizes["x"]
-            return ast.parse(f"carray(stack_empty({n}), {n})", mode="eval").body
-        return self.generic_visit(node)
+    return array(size), codegen
 
 
-def python_loop(blocks: Sequence[Callable[..., Any]]) -> Callable[..., Any]:
+def loop_source(sizes: Mapping[str, int], integrator: Integrator, imports: str = "") -> str:
+    """:data:`TEMPLATE` filled in for arrays of ``sizes`` (one per :data:`SIZES`) and
+    ``integrator``; ``imports`` are the lines that bind the block functions, the
+    integrator step and :func:`stack_array` (none when the caller binds them)."""
+    work = ", ".join([f"stack_array({sizes['x']})"] * integrator.stages)
+    return TEMPLATE.format(imports=imports, work=work, **{g: sizes[g] for g in SIZES})
+
+
+@functools.cache
+def _executed(blocks: tuple[Callable[..., Any], ...], sizes: tuple[tuple[str, int], ...],
+              integrator: Integrator, compiled: bool) -> Callable[..., Status]:
+    """``run`` of the filled-in template executed with ``blocks`` bound: compiled
+    (the blocks are dispatchers) or pure Python (plain functions, heap work arrays)."""
+    namespace: dict[str, Any] = {
+        "__name__": "slidingmode.sim.kernel.loop", **dict(zip(BLOCK_ARGS, blocks, strict=True)),
+        "integrator_step": integrator.step if compiled else integrator.step.py_func,
+        "stack_array": stack_array if compiled else np.empty}
+    source = loop_source(dict(sizes), integrator)
+    exec(compile(source, "<slidingmode.sim.kernel.TEMPLATE>", "exec"), namespace)
+    # no disk cache: the text has no file, and the blocks' types live in this process only
+    return njit(**LOOP_OPTIONS)(namespace["run"]) if compiled else namespace["run"]
+
+
+def python_loop(blocks: Sequence[Callable[..., Any]], sizes: Mapping[str, int],
+                integrator: Integrator) -> Callable[..., Status]:
     """The pure-Python loop over plain-Python ``blocks`` (ordered as :data:`BLOCK_ARGS`)."""
-    return functools.partial(run_samples.py_func, *blocks)
+    return _executed(tuple(blocks), tuple(sorted(sizes.items())), integrator, False)
 
 
-def _entry_source(imports: Sequence[tuple[str, str]], sizes: Mapping[str, int]) -> str:
-    """A module with the blocks imported under the names of :data:`BLOCK_ARGS`, and
-    :func:`run_samples` without those arguments (numba then calls them as globals),
-    specialised to the array ``sizes`` (see :class:`_FixedSizes`)."""
-    tree = _FixedSizes(sizes).visit(ast.parse(inspect.getsource(run_samples.py_func)))
-    fn = tree.body[0]
-    assert isinstance(fn, ast.FunctionDef)
-    fn.name = "run"
-    fn.args.args = fn.args.args[len(BLOCK_ARGS):]
-    fn.decorator_list = [ast.parse("njit(cache=True, nogil=True, error_model='numpy')",
-                                   mode="eval").body]
-    constants = sorted(n for n, v in globals().items() if n.isupper() and isinstance(v, int))
-    lines = ['"""Generated by slidingmode.sim.kernel for one combination of blocks; '
-             'safe to delete."""',
-             "import math", "", "import numpy as np", "from numba import carray, njit", "",
-             f"from slidingmode.sim.kernel import {', '.join(constants)}, stack_empty"]
+def generic_loop(blocks: Sequence[Callable[..., Any]], sizes: Mapping[str, int],
+                 integrator: Integrator) -> Callable[..., Status]:
+    """The loop compiled with the compiled ``blocks`` bound, once per process (no disk cache)."""
+    return _executed(tuple(blocks), tuple(sorted(sizes.items())), integrator, True)
+
+
+def _import_lines(imports: Sequence[tuple[str, str]], step: tuple[str, str]) -> str:
+    """The generated module's imports of the stack arrays, the blocks and the step."""
+    lines = ["from slidingmode.sim.kernel import stack_array"]
+    names = (*BLOCK_ARGS, "integrator_step")
     lines += [f"from {mod} import {name} as {alias}"
-              for (mod, name), alias in zip(imports, BLOCK_ARGS, strict=True)]
-    return "\n".join([*lines, "", "", ast.unparse(fn), ""])
+              for (mod, name), alias in zip((*imports, step), names, strict=True)]
+    return "\n".join(lines)
 
 
 @functools.cache
 def _entry(blocks: tuple[Any, ...], imports: tuple[tuple[str, str], ...],
-           sizes: tuple[tuple[str, int], ...]) -> Callable[..., Any] | None:
+           sizes: tuple[tuple[str, int], ...], integrator: Integrator,
+           ) -> Callable[..., Status] | None:
+    step = codegen.import_path(integrator.step)
+    if step is None:
+        return None
+    # the module's text is this file's TEMPLATE: the file joins the key
+    key = repr((imports, sizes, step)) + hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
     module = codegen.generated_module(
-        f"{codegen.PREFIX}loop", repr((imports, sizes)), (run_samples, *blocks),
-        lambda: _entry_source(imports, dict(sizes)))
-    return None if module is None else module.run
+        f"{codegen.PREFIX}loop", key, (integrator.step, *blocks),
+        lambda: loop_source(dict(sizes), integrator, _import_lines(imports, step)))
+    return None if module is None else njit(cache=True, **LOOP_OPTIONS)(module.run)
 
 
-def compiled_loop(blocks: Sequence[Callable[..., Any]],
-                  sizes: Mapping[str, int]) -> Callable[..., Any]:
+def compiled_loop(blocks: Sequence[Callable[..., Any]], sizes: Mapping[str, int],
+                  integrator: Integrator) -> Callable[..., Status]:
     """The compiled loop for ``blocks`` (numba dispatchers, ordered as :data:`BLOCK_ARGS`)
-    over signal arrays of ``sizes`` (``{"x": n_states, "y": ..., "z", "s", "u", "w", "r"}``).
+    over signal arrays of ``sizes`` (one per :data:`SIZES`), integrated by ``integrator``.
 
-    Returns a function of the data arguments of :func:`run_samples` (everything
-    after the block functions) that releases the GIL. When every block function
-    is importable as a module global, this is the cached entry of a generated
-    module (compiled once per combination, loaded from disk afterwards);
+    Returns ``run(x, k_start, k_stop, noise, settings, params, states, signals,
+    records, stats)`` (the packs of this module) that releases the GIL. When every
+    block function is importable as a module global, this is the cached entry of a
+    generated module (compiled once per combination, loaded from disk afterwards);
     otherwise (or when a function it calls has no source file to key the cache
-    on) it is :func:`run_samples` itself with the blocks bound (compiled once
-    per process).
+    on) it is :func:`generic_loop`.
     """
     imports = [codegen.import_path(fn) for fn in blocks]
     if all(imports):
         entry = _entry(tuple(blocks), tuple(imports),  # type: ignore[arg-type]
-                       tuple(sorted(sizes.items())))
+                       tuple(sorted(sizes.items())), integrator)
         if entry is not None:
             return entry
-    return functools.partial(run_samples, *blocks)
+    return generic_loop(blocks, sizes, integrator)
