@@ -23,9 +23,11 @@ from slidingmode.controllers.switching_gain import Twisting
 from slidingmode.differentiators.levant import Levant
 from slidingmode.errors import ConfigError, TheoremConditionWarning
 from slidingmode.plants.double_integrators import PerturbedDoubleIntegrator
+from slidingmode.plants.helicopter import Helicopter3DOF
 from slidingmode.plants.uncertain_integrators import UncertainDoubleIntegrator
 from slidingmode.references import Sines
 from slidingmode.schemes.base import LinearScheme
+from slidingmode.schemes.helicopter import REST_STATE, HelicopterScheme, attitude_loops
 from slidingmode.sim import provenance
 from slidingmode.sim.result import SimResult, load
 from tests.contract.test_controller_contract import EXAMPLES as CONTROLLER_EXAMPLES
@@ -135,8 +137,29 @@ def loop_estimator_and_scheme() -> dict:
             "method": "euler", "decimate": 3}
 
 
+def loop_multi_loop() -> dict:
+    """The helicopter's three super-twisting loops, one MultiLoop made for their types."""
+    return {"plant": Helicopter3DOF(), "controller": attitude_loops("super-twisting", TE),
+            "scheme": HelicopterScheme(), "x0": list(REST_STATE)}
+
+
 LOOPS = {"twisting": loop_twisting, "user-blocks": loop_user_blocks,
-         "estimator-and-scheme": loop_estimator_and_scheme}
+         "estimator-and-scheme": loop_estimator_and_scheme, "multi-loop": loop_multi_loop}
+
+
+def test_a_class_made_at_run_time_is_named_by_the_base_that_builds_it() -> None:
+    loops = attitude_loops("super-twisting", TE)
+    assert type(loops).__qualname__.startswith("MultiLoop[")  # no module holds it by name
+    assert provenance.block_id("controller", loops) == \
+        "slidingmode.controllers.multi_loop:MultiLoop"
+
+    def local_twisting():
+        class Mine(Twisting):  # Twisting(**config) builds a Twisting, not this class
+            pass
+        return Mine(Te=TE, K_m=15.0, gamma=5.0)
+
+    assert provenance.block_id("controller", local_twisting()).endswith(
+        "local_twisting.<locals>.Mine")
 
 
 def run(loop: dict, t_final: float = 3.0) -> SimResult:

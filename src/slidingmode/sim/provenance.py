@@ -47,11 +47,41 @@ class ReproducibilityWarning(UserWarning):
     noise had no seed."""
 
 
+def _reachable(cls: type) -> bool:
+    """Whether ``cls`` is what its module holds under its qualified name."""
+    obj: Any = sys.modules.get(cls.__module__)
+    for part in cls.__qualname__.split("."):
+        obj = getattr(obj, part, None)
+    return obj is cls
+
+
+def block_id(kind: str, block: Any) -> str:
+    """The id of ``block`` in a run file (:func:`slidingmode.registry.id_of`).
+
+    A class made at run time that no module holds by its name (a
+    :class:`~slidingmode.controllers.multi_loop.MultiLoop` specialised to its
+    loops' types) is named by its nearest base that a module holds, when that
+    base builds exactly this class from the block's config.
+    """
+    cls = type(block)
+    if not _reachable(cls):
+        base = next((b for b in cls.__mro__[1:] if _reachable(b)), None)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the block's own warnings were given
+                rebuilt = type(base(**block.config)) if base is not None else None
+        except Exception:  # a base that cannot build it: keep the class's own name
+            rebuilt = None
+        if rebuilt is cls:
+            return registry.id_of(kind, base)  # type: ignore[arg-type]
+    return registry.id_of(kind, cls)
+
+
 def block_entry(kind: str, block: Any) -> dict[str, Any] | None:
     """The table of ``block`` in a run file: its id and its full config (None for no block)."""
     if block is None:
         return None
-    return {"id": registry.id_of(kind, type(block)), **block.config}
+    return {"id": block_id(kind, block), **block.config}
 
 
 def finite_limits(state_names: Sequence[str], limits: np.ndarray) -> dict[str, float] | None:
