@@ -8,6 +8,7 @@ import sys
 from importlib.resources import files
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from slidingmode import __version__
@@ -130,3 +131,30 @@ def test_the_progress_bar_appears_only_after_its_delay_and_not_when_quiet() -> N
         assert shown._bar.tasks[0].completed == 1 and shown._bar.tasks[0].total == 10
     finally:
         shown.close()
+
+
+USER_RUN = """
+Te = 0.01
+dt = 0.001
+t_final = 0.5
+x0 = [1.0, 0.0]
+[plant]
+id = "tests.user_blocks:Duffing"
+[controller]
+id = "tests.user_blocks:SaturatedPD"
+kp = 5.0
+[bounds]
+b_m = 1.0
+"""
+
+
+def test_check_and_sweep_name_user_blocks(tmp_path, capsys) -> None:
+    (tmp_path / "run.toml").write_text(USER_RUN)
+    assert main(["check", str(tmp_path / "run.toml"), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["conditions"] == [] and report["Te"] == 0.01  # the law states none
+    (tmp_path / "sweep.toml").write_text('base = "run.toml"\n[grid]\n'
+                                         '"controller.kp" = [2.0, 5.0]\n')
+    assert main(["sweep", str(tmp_path / "sweep.toml"), "--quiet", "--json"]) == 0
+    df = pd.read_parquet(tmp_path / "sweep.parquet")
+    assert list(df["controller.kp"]) == [2.0, 5.0] and (df["status"] == "ok").all()
