@@ -189,8 +189,8 @@ def get(kind: str, id: str) -> Any:
     if id not in table:
         known = ", ".join(sorted(table)) or "none"
         why = f"; {_BROKEN[id]}" if id in _BROKEN else ""
-        raise UnknownBlockError(f"unknown {kind} {id!r}{why}; known {kind}s: {known} (or "
-                                "'package.module:ClassName')")
+        or_path = " (or 'package.module:ClassName')" if kind in BASES else ""
+        raise UnknownBlockError(f"unknown {kind} {id!r}{why}; known {kind}s: {known}{or_path}")
     return table[id]
 
 

@@ -178,7 +178,7 @@ def warn_changed_code(code: Mapping[str, Mapping[str, Any]], source: str) -> Non
                 f"{source}: the run was made with module {name} of sha256 "
                 f"{held.get('sha256')} ({held.get('file')}); {path} now has sha256 {now}: "
                 "the rebuilt run may not reproduce the saved one", ReproducibilityWarning,
-                stacklevel=3)
+                stacklevel=4)  # at the caller of load_run or run_config
 
 
 def _map_leaves(value: Any, fn: Any) -> Any:
