@@ -14,20 +14,17 @@ import pytest
 
 from slidingmode import BlockError, ParameterError, simulate
 from tests.blocks.user_module import user_module
+from tests.user_blocks import Duffing
 
-DUFFING = """
+#: a law for the plants under test: u = -sigma
+LAW = """
 @compiled
-def duffing_rhs(t, x, w, p, dx):
-    dx[0] = x[1]
-    dx[1] = -p[0] * x[0] - p[1] * x[0] * x[0] * x[0] - p[2] * x[1] + w[0]
+def law(t, s, p, st, info, u):
+    u[0] = -s[0]
 
 
-class Duffing(Plant):
-    state_names = ("q", "v")
-    alpha = Param("linear stiffness", default=1.0)
-    beta = Param("cubic stiffness", default=1.0)
-    delta = Param("damping", default=0.2, check=positive)
-    rhs_core = staticmethod(duffing_rhs)
+class Law(Controller):
+    core = staticmethod(law)
 """
 
 LOOP = {"Te": 0.01, "dt": 1e-3, "t_final": 0.5, "x0": [1.3, 0.1]}
@@ -36,7 +33,7 @@ LOOP = {"Te": 0.01, "dt": 1e-3, "t_final": 0.5, "x0": [1.3, 0.1]}
 def controller_module(tmp_path, core_body: str, class_lines: str = ""):
     """A module with Duffing and a controller ``UserLaw`` whose core is ``core_body``;
     its ``p`` is ``(Te, K)``: a controller's parameters pack after the inherited Te."""
-    return user_module(tmp_path, DUFFING + f"""
+    return user_module(tmp_path, f"""
 
 @compiled
 def user_core(t, s, p, st, info, u):
@@ -54,7 +51,7 @@ def test_a_read_beyond_needs_names_the_array_and_index(tmp_path) -> None:
     mod = controller_module(tmp_path, "    u[0] = -p[1] * (s[0] + s[1])")
     with pytest.raises(BlockError, match=r"UserLaw\.core reads s\[1\]: s has 1 entry "
                                          r"\(the controller declares needs = 1\)"):
-        simulate(mod.Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
+        simulate(Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
 
 
 def test_a_write_beyond_info_names_is_caught_before_it_corrupts_memory(tmp_path) -> None:
@@ -62,11 +59,11 @@ def test_a_write_beyond_info_names_is_caught_before_it_corrupts_memory(tmp_path)
                             '    info_names = ("K",)')
     with pytest.raises(BlockError, match=r"UserLaw\.core writes info\[3\]: info has 1 entry "
                                          r"\(the controller declares info_names = \('K',\)\)"):
-        simulate(mod.Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
+        simulate(Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
 
 
 def test_a_derivative_returned_instead_of_written_is_refused(tmp_path) -> None:
-    mod = user_module(tmp_path, DUFFING + """
+    mod = user_module(tmp_path, LAW + """
 
 def returning_rhs(t, x, w, p, dx):
     return np.array([x[1], w[0]])
@@ -75,15 +72,6 @@ def returning_rhs(t, x, w, p, dx):
 class Returning(Plant):
     state_names = ("q", "v")
     rhs_core = staticmethod(returning_rhs)
-
-
-@compiled
-def law(t, s, p, st, info, u):
-    u[0] = -s[0]
-
-
-class Law(Controller):
-    core = staticmethod(law)
 """)
     with pytest.raises(BlockError, match=r"Returning\.rhs_core returns ndarray .*writes its "
                                          r"results into its output array"):
@@ -91,7 +79,8 @@ class Law(Controller):
 
 
 def test_an_output_left_unwritten_is_named(tmp_path) -> None:
-    mod = user_module(tmp_path, """
+    mod = user_module(tmp_path, LAW + """
+
 @compiled
 def half_rhs(t, x, w, p, dx):
     dx[0] = x[1]
@@ -100,15 +89,6 @@ def half_rhs(t, x, w, p, dx):
 class Half(Plant):
     state_names = ("q", "v")
     rhs_core = staticmethod(half_rhs)
-
-
-@compiled
-def law(t, s, p, st, info, u):
-    u[0] = -s[0]
-
-
-class Law(Controller):
-    core = staticmethod(law)
 """)
     with pytest.raises(BlockError, match=r"Half\.rhs_core never writes dx\[1\]"):
         simulate(mod.Half(), mod.Law(Te=0.01), **LOOP)
@@ -131,21 +111,21 @@ def test_a_power_that_differs_between_the_paths_is_reported_with_the_remedy(tmp_
     mod = controller_module(tmp_path, "    u[0] = -p[1] * s[0] ** 3")
     with pytest.raises(BlockError, match=r"UserLaw\.core: compiled and Python versions differ "
                                          r"in u\[0\].*x\*x\*x rather than x\*\*3"):
-        simulate(mod.Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
+        simulate(Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
 
 
 def test_a_class_passed_for_an_instance_is_named(tmp_path) -> None:
     mod = controller_module(tmp_path, "    u[0] = -p[1] * s[0]")
     with pytest.raises(ParameterError, match=r"plant=Duffing is a class; pass an instance"):
-        simulate(mod.Duffing, mod.UserLaw(Te=0.01, K=2.0), **LOOP)
+        simulate(Duffing, mod.UserLaw(Te=0.01, K=2.0), **LOOP)
     with pytest.raises(ParameterError, match=r"controller=UserLaw is a class"):
-        simulate(mod.Duffing(), mod.UserLaw, **LOOP)
+        simulate(Duffing(), mod.UserLaw, **LOOP)
 
 
 def test_an_allocation_in_a_compiled_core_is_one_message_at_the_users_line(tmp_path) -> None:
     mod = controller_module(tmp_path, "    work = np.zeros(3)\n    u[0] = work[0] - p[1] * s[0]")
     with pytest.raises(BlockError) as err:
-        simulate(mod.Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
+        simulate(Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
     message = str(err.value)
     assert "\n" not in message
     assert f"does not compile at {mod.__file__}:" in message
@@ -157,7 +137,7 @@ def test_an_allocation_in_a_compiled_core_is_one_message_at_the_users_line(tmp_p
 def test_an_error_in_a_core_is_one_message_at_the_users_line(tmp_path) -> None:
     mod = controller_module(tmp_path, '    u[0] = s[0] + "one"')
     with pytest.raises(BlockError) as err:
-        simulate(mod.Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
+        simulate(Duffing(), mod.UserLaw(Te=0.01, K=2.0), **LOOP)
     message = str(err.value)
     assert "\n" not in message
     assert f"UserLaw.core raises UFuncTypeError at {mod.__file__}:" in message
@@ -194,7 +174,9 @@ class NoStates(Plant):
 def test_a_parameter_named_like_a_block_attribute_is_refused(tmp_path) -> None:
     with pytest.raises(BlockError, match=r"Shadow.params: a parameter cannot be named "
                                          r"'params'"):
-        user_module(tmp_path, DUFFING + """
+        user_module(tmp_path, """
+from tests.user_blocks import Duffing
+
 
 class Shadow(Duffing):
     params = Param("shadows the packed array")
@@ -203,7 +185,7 @@ class Shadow(Duffing):
 
 def test_the_shakedown_passes_a_correct_block_and_the_paths_agree(tmp_path) -> None:
     mod = controller_module(tmp_path, "    u[0] = -p[1] * s[0] * s[0] * s[0]")
-    runs = [simulate(mod.Duffing(), mod.UserLaw(Te=0.01, K=2.0), path=path, **LOOP)
+    runs = [simulate(Duffing(), mod.UserLaw(Te=0.01, K=2.0), path=path, **LOOP)
             for path in ("compiled", "python")]
     assert runs[0].path == "compiled" and runs[1].path == "python"
     assert runs[0].x.tobytes() == runs[1].x.tobytes()
