@@ -148,11 +148,24 @@ b_m = 1.0
 """
 
 
+def test_a_run_file_finds_its_modules_beside_it(tmp_path, monkeypatch, capsys) -> None:
+    folder = tmp_path / "rig"
+    folder.mkdir()
+    (folder / "rig_blocks.py").write_text("from tests.user_blocks import Duffing as RigPlant\n")
+    (folder / "run.toml").write_text(USER_RUN.replace("tests.user_blocks:Duffing",
+                                                      "rig_blocks:RigPlant"))
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "path", [p for p in sys.path if p not in ("", str(tmp_path))])
+    assert main(["check", str(folder / "run.toml"), "--json"]) == 0
+    assert str(folder.resolve()) == sys.path[0]
+
+
 def test_check_and_sweep_name_user_blocks(tmp_path, capsys) -> None:
     (tmp_path / "run.toml").write_text(USER_RUN)
     assert main(["check", str(tmp_path / "run.toml"), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["conditions"] == [] and report["Te"] == 0.01  # the law states none
+    assert report["controller"] == "tests.user_blocks:SaturatedPD"
     (tmp_path / "sweep.toml").write_text('base = "run.toml"\n[grid]\n'
                                          '"controller.kp" = [2.0, 5.0]\n')
     assert main(["sweep", str(tmp_path / "sweep.toml"), "--quiet", "--json"]) == 0

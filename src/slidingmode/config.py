@@ -168,7 +168,11 @@ def parse_config(data: dict[str, Any], source: str = "config") -> RunConfig:
 
 
 def load_config(path: str | Path) -> RunConfig:
-    """Read and validate a TOML run configuration."""
+    """Read and validate a TOML run configuration.
+
+    The modules that its ``"module:Class"`` ids name are found beside the file
+    first (:func:`slidingmode.registry.search_folder`), as a script's are.
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -178,6 +182,7 @@ def load_config(path: str | Path) -> RunConfig:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: malformed TOML: {exc}") from None
+    registry.search_folder(path.parent)
     return parse_config(data, str(path))
 
 

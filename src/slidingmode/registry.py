@@ -21,8 +21,10 @@ from __future__ import annotations
 import importlib
 import importlib.metadata
 import pkgutil
+import sys
 import warnings
 from collections.abc import Callable
+from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar
 
@@ -102,6 +104,18 @@ def base_class(kind: str) -> type:
     return getattr(importlib.import_module(module), name)
 
 
+def search_folder(folder: str | Path) -> None:
+    """Let ``"module:Class"`` ids find the modules in ``folder``, a run file's folder.
+
+    Python runs a script with the script's folder first on ``sys.path``; a run
+    file that names ``"duffing_blocks:Duffing"`` finds ``duffing_blocks.py``
+    beside it the same way. The folder is added once, first.
+    """
+    entry = str(Path(folder).resolve())
+    if entry not in sys.path:
+        sys.path.insert(0, entry)
+
+
 def import_class(kind: str, path: str) -> type:
     """The class named ``"package.module:ClassName"``, checked to be a ``kind`` block.
 
@@ -115,9 +129,9 @@ def import_class(kind: str, path: str) -> type:
         module = importlib.import_module(module_name)
     except ImportError as exc:
         raise UnknownBlockError(f"{kind} id {path!r}: cannot import module {module_name!r} "
-                                f"({exc}); it is looked up on sys.path as Python's import "
-                                "does: install its package or add its folder to "
-                                "PYTHONPATH") from None
+                                f"({exc}); it is looked up beside the run file, then on "
+                                "sys.path as Python's import does: install its package or "
+                                "add its folder to PYTHONPATH") from None
     obj: Any = module
     for part in qualname.split("."):
         if not hasattr(obj, part):

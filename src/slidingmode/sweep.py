@@ -54,6 +54,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from pydantic import BaseModel, ConfigDict, Field, PositiveInt, ValidationError, model_validator
 
+from slidingmode import registry
 from slidingmode._version import __version__
 from slidingmode.atomic import write_json, write_with
 from slidingmode.config import MetricsSpec, Run, build, parse_config
@@ -237,6 +238,7 @@ def load_sweep(path: str | Path) -> Sweep:
     """Read, validate and expand a sweep file; every point is built once to check it."""
     path = Path(path)
     data = _read_toml(path, "sweep definition")
+    registry.search_folder(path.parent)  # user blocks beside the sweep file, as for a run file
     try:
         spec = SweepSpec.model_validate(data)
     except ValidationError as err:
@@ -244,6 +246,7 @@ def load_sweep(path: str | Path) -> Sweep:
     base = spec.base
     if isinstance(base, str):
         base = _read_toml(path.parent / base, "base run configuration")
+        registry.search_folder((path.parent / spec.base).parent)
     definition = spec.model_dump(mode="json") | {"base": base}
     sweep = Sweep(definition, expand(spec))
     for i, point in enumerate(sweep.points):

@@ -43,8 +43,9 @@ def test_the_page_has_the_promised_examples() -> None:
 def test_every_code_block_runs(tmp_path, monkeypatch) -> None:
     monkeypatch.chdir(tmp_path)
     monkeypatch.syspath_prepend(str(tmp_path))
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-           "PYTHONPATH": os.pathsep.join([str(tmp_path), *sys.path])}
+    # the command finds the page's modules beside the run file, with no PYTHONPATH
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
     namespace: dict[str, object] = {"__name__": "extending_page"}
     for i, (file, lang, code) in enumerate(blocks()):
         if file:

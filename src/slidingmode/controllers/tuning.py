@@ -19,6 +19,7 @@ import warnings
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
+from slidingmode import registry
 from slidingmode.errors import ParameterError, TheoremConditionWarning
 
 if TYPE_CHECKING:
@@ -131,7 +132,7 @@ def check(controller: Controller, bounds: Bounds) -> dict[str, Any]:
     """
     conds = controller.conditions(bounds)
     return {
-        "controller": type(controller).id,
+        "controller": registry.id_of("controller", type(controller)),
         "Te": controller.Te,
         "bounds": {k: v for k, v in asdict(bounds).items() if v is not None},
         "conditions": [asdict(c) for c in conds],
