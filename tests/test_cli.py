@@ -148,6 +148,29 @@ b_m = 1.0
 """
 
 
+def test_list_params_shows_a_blocks_declarations_and_signals(capsys) -> None:
+    assert main(["list", "--params", "twisting-like", "--json"]) == 0
+    blocks = json.loads(capsys.readouterr().out)
+    assert [b["kind"] for b in blocks] == ["controller", "estimator"]
+    twlc = blocks[0]["parameters"]
+    assert twlc["controller.K_m"]["required"] and twlc["controller.K_m"]["constraint"] == "> 0"
+    assert "(3.1)" in twlc["controller.K_m"]["meaning"]
+    assert blocks[0]["signals"]["info_names"][0]["name"] == "K"
+    assert main(["list", "--params", "perturbed-double-integrator"]) == 0
+    out = capsys.readouterr().out
+    assert "[plant] id = 'perturbed-double-integrator'" in out and "plant.omega" in out
+    assert "z1 (sliding variable sigma of (5.1))" in out
+    assert main(["list", "--params", "tests.user_blocks:Duffing", "--json"]) == 0
+    assert "plant.beta" in json.loads(capsys.readouterr().out)[0]["parameters"]
+
+
+def test_list_params_of_an_unknown_id_is_one_line_exit_2(capsys) -> None:
+    assert main(["list", "--params", "nope"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --params='nope' names no block; plants: ")
+    assert err.count("\n") == 1
+
+
 def test_a_run_file_finds_its_modules_beside_it(tmp_path, monkeypatch, capsys) -> None:
     folder = tmp_path / "rig"
     folder.mkdir()

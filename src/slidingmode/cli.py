@@ -45,9 +45,10 @@ for _mod in pkgutil.iter_modules(commands.__path__):
 
 
 def _error(message: str) -> None:
-    """Print ``message`` to stderr as plain text (brackets in it are not markup)."""
+    """Print ``message`` to stderr as plain text (brackets in it are not markup), its
+    first line unwrapped so that it can be read and searched whole."""
     err_console.print("[bold red]error:[/] ", end="")
-    err_console.print(message, markup=False, highlight=False)
+    err_console.print(message, markup=False, highlight=False, soft_wrap=True)
 
 
 def main(argv: list[str] | None = None) -> int:
