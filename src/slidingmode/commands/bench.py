@@ -1,31 +1,17 @@
 """``slidingmode bench [--json]``: time each benchmark loop every way and print the ratios.
 
-The benchmark code lives in ``benchmarks/`` of a source checkout (with the C
-versions of the loops); this command finds it beside ``src/``.
+The benchmark is :mod:`slidingmode.bench`, installed with the package; its C
+versions of the loops are built with the system's C compiler (``$CC`` or
+``cc``) when it runs, and without one the ratios to C are reported unavailable.
 """
 
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
 import typer
 
-from slidingmode.errors import ConfigError, ParameterError
-
-CHECKOUT = Path(__file__).resolve().parents[3]
-
-
-def _suite():
-    if not (CHECKOUT / "benchmarks" / "suite.py").is_file():
-        raise ConfigError(f"slidingmode bench runs from a source checkout: no benchmarks/ "
-                          f"beside src/ under {CHECKOUT}")
-    if str(CHECKOUT) not in sys.path:
-        sys.path.insert(0, str(CHECKOUT))
-    from benchmarks import suite
-
-    return suite
+from slidingmode.errors import ParameterError
 
 
 def register(app: typer.Typer) -> None:
@@ -36,7 +22,8 @@ def register(app: typer.Typer) -> None:
         loops: str = typer.Option("a,b,c", "--loops", help="Comma-separated loops to time."),
     ) -> None:
         """Time loops (a)-(c): compiled engine, pure Python, scipy, python-control and C."""
-        suite = _suite()
+        from slidingmode.bench import suite  # imported when the command runs, not by the CLI
+
         keys = [k.strip() for k in loops.split(",") if k.strip()]
         unknown = [k for k in keys if k not in suite.LOOPS]
         if unknown or not keys:

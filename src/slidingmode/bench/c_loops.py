@@ -1,4 +1,9 @@
-"""Compile and run the plain C version of a loop with the system's C compiler."""
+"""Compile and run the plain C version of a loop with the system's C compiler.
+
+The C sources are package data of :mod:`slidingmode.bench` (``c/*.c``,
+``c/bench_common.h``), read through :mod:`importlib.resources`, so the bench
+runs from an installed wheel; a C compiler is needed when it runs.
+"""
 
 from __future__ import annotations
 
@@ -7,9 +12,10 @@ import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
+from importlib import resources
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
-C_DIR = Path(__file__).with_name("c")
 FLAGS = ("-O2",)
 
 
@@ -21,19 +27,31 @@ class CRun:
     x_final: list[float]
 
 
+def sources() -> Traversable:
+    """The folder of the C sources, inside the installed package."""
+    return resources.files("slidingmode.bench") / "c"
+
+
 def compiler() -> str | None:
     """The C compiler: ``$CC`` if set, else ``cc`` on the PATH, else None."""
     return os.environ.get("CC") or shutil.which("cc")
 
 
 def build(program: str, out_dir: Path) -> Path:
-    """Compile ``benchmarks/c/<program>.c`` with ``cc -O2``; return the executable."""
+    """Compile the package's ``c/<program>.c`` with ``cc -O2``; return the executable.
+
+    Raises RuntimeError when there is no compiler or it fails.
+    """
     cc = compiler()
     if cc is None:
         raise RuntimeError("no C compiler: neither $CC nor cc on the PATH")
     exe = out_dir / program
-    cmd = [cc, *FLAGS, "-o", str(exe), str(C_DIR / f"{program}.c"), "-lm"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    with resources.as_file(sources()) as folder:  # a real folder even from a zip
+        cmd = [cc, *FLAGS, "-o", str(exe), str(folder / f"{program}.c"), "-lm"]
+        try:
+            proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        except OSError as exc:  # $CC names no program
+            raise RuntimeError(f"{' '.join(cmd)} failed: {exc}") from exc
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed: {proc.stderr.strip()}")
     return exe

@@ -12,42 +12,38 @@ from typing import Any
 
 import numpy as np
 
-from slidingmode.references import N_DERIVATIVES
-from slidingmode.sim.engine import Loop, initial_state, prepare
+from slidingmode import SimResult
 
 Integrate = Callable[[float, float, np.ndarray, np.ndarray], np.ndarray]
 TOLERANCES = {"rtol": 1e-8, "atol": 1e-10}
 
 
-def per_sample(kw: dict[str, Any], n_samples: int, integrate: Integrate) -> np.ndarray:
-    """Run ``n_samples`` of the loop ``kw`` with ``integrate(t0, t1, x, w) -> x``.
+def per_sample(kw: dict[str, Any], run: SimResult, integrate: Integrate) -> np.ndarray:
+    """The samples of ``run`` again, with ``integrate(t0, t1, x, w) -> x``; the final state.
 
-    The blocks are bound exactly as :func:`slidingmode.simulate` binds them;
-    returns the final state.
+    ``run`` is :func:`slidingmode.simulate` of the loop ``kw``: it bound the
+    blocks to each other (the scheme to the estimates, ...) and sized every signal.
     """
-    loop: Loop = prepare(kw["plant"], kw["controller"], Te=kw["Te"], dt=kw["dt"],
-                         t_final=kw["t_final"], estimator=kw.get("estimator"),
-                         scheme=kw.get("scheme"), reference=kw.get("reference"))
-    plant, est, sch, ref, ctrl = (loop.plant, loop.estimator, loop.scheme, loop.reference,
-                                  loop.controller)
-    x = initial_state(plant, kw["x0"])
-    y, z, s = (np.zeros(loop.size(g)) for g in ("y", "z", "s"))
-    u, w = np.zeros(loop.size("u")), np.zeros(loop.size("w"))
-    r, info = np.zeros(N_DERIVATIVES), np.zeros(max(1, loop.size("info")))
+    plant, est, sch, ref, ctrl = (kw[slot] for slot in
+                                  ("plant", "estimator", "scheme", "reference", "controller"))
+    x = np.array(kw["x0"], dtype=np.float64)
+    y, z, s, u, w, r = (np.zeros(getattr(run, g).shape[1]) for g in "yzsuwr")
+    info = np.zeros(max(1, len(run.info)))
     ctrl.reset()
     sch.reset()
     est.reset(plant.measure(0.0, x))
     core = type(ctrl).core
-    for k in range(n_samples):
-        t = k * loop.Te
+    Te = kw["Te"]
+    for k in range(run.t.size):
+        t = k * Te
         plant.measure_core(t, x, plant.params, y)
         est.core(t, y, est.params, est.state, z)
         ref.core(t, ref.params, r)
         sch.sliding_core(t, z, r, sch.params, sch.state, s)
         core(t, s, ctrl.params, ctrl.state, info, u)
         sch.actuate_core(t, z, r, u, sch.params, sch.state, w)
-        x = integrate(t, t + loop.Te, x, w.copy())
-        plant.project_core(t + loop.Te, x, plant.params)
+        x = integrate(t, t + Te, x, w.copy())
+        plant.project_core(t + Te, x, plant.params)
     return x
 
 

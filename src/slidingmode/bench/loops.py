@@ -2,8 +2,10 @@
 
 Each loop is a set of ``simulate()`` arguments built from the registry, so a
 loop whose blocks are not registered is reported as unavailable, not skipped
-silently. The loops carry no measurement noise: the C versions then compute the
-same arithmetic without a random generator of their own.
+silently. Every block is given, also those ``simulate()`` would default to, so the
+baselines and the C versions read the same blocks. The loops carry no
+measurement noise: the C versions then compute the same arithmetic without a
+random generator of their own.
 """
 
 from __future__ import annotations
@@ -13,7 +15,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from slidingmode import registry
+from slidingmode import registry, simulate
+from slidingmode.differentiators.base import PassThrough
+from slidingmode.references import Sines
+from slidingmode.schemes.base import LinearScheme
 
 
 @dataclass(frozen=True)
@@ -27,7 +32,7 @@ class BenchLoop:
     build : callable
         Returns the keyword arguments of :func:`slidingmode.simulate`.
     c_program : str or None
-        Name of the plain C version in ``benchmarks/c/`` (without ``.c``).
+        Name of the plain C version in ``slidingmode/bench/c/`` (without ``.c``).
     c_args : callable or None
         The numbers the C program takes after ``n_samples m_sub Te dt``.
     """
@@ -44,6 +49,11 @@ def make(kind: str, id: str, **params: Any) -> Any:
     return registry.get(kind, id)(**params)
 
 
+def counts(kw: dict[str, Any]) -> tuple[int, int]:
+    """Samples of the loop ``kw`` and integration steps per sample (the bench's
+    ``t_final`` and ``Te`` are whole multiples of ``Te`` and ``dt``)."""
+    return round(kw["t_final"] / kw["Te"]), round(kw["Te"] / kw["dt"])
+
 def twisting_double_integrator() -> dict[str, Any]:
     """(a) Table 5.1: TWC (K_m = 15, gamma = 5) on (5.1), Te = 0.01, dt = 1e-3.
 
@@ -53,6 +63,7 @@ def twisting_double_integrator() -> dict[str, Any]:
     Te = 0.01
     return {"plant": make("plant", "perturbed-double-integrator", A=5.0, omega=0.2 * math.pi),
             "controller": make("controller", "twisting", Te=Te, K_m=15.0, gamma=5.0),
+            "estimator": PassThrough(), "scheme": LinearScheme(), "reference": Sines(),
             "Te": Te, "dt": 1e-3, "t_final": 800.0, "x0": [10.0, 10.0]}
 
 
@@ -77,14 +88,11 @@ def twisting_like_pendulum() -> dict[str, Any]:
 
 def block_vectors_c_args(kw: dict[str, Any]) -> list[float]:
     """Each bound block's parameter vector, as ``count, values...``, then ``x0``."""
-    from slidingmode.sim.engine import prepare
-
-    loop = prepare(kw["plant"], kw["controller"], Te=kw["Te"], dt=kw["dt"],
-                   t_final=kw["t_final"], estimator=kw.get("estimator"),
-                   scheme=kw.get("scheme"), reference=kw.get("reference"))
+    simulate(**(kw | {"t_final": kw["Te"]}))  # binds the blocks (the scheme to the estimates)
     out: list[float] = []
-    for block in (loop.plant, loop.estimator, loop.scheme, loop.reference, loop.controller):
-        out += [float(block.params.size), *block.params.tolist()]
+    for slot in ("plant", "estimator", "scheme", "reference", "controller"):
+        params = kw[slot].params
+        out += [float(params.size), *params.tolist()]
     return out + [float(v) for v in kw["x0"]]
 
 
@@ -97,7 +105,7 @@ def adaptive_3smc_electropneumatic() -> dict[str, Any]:
     return {"plant": make("plant", "electropneumatic", outputs="full-state"),
             "controller": make("controller", "adaptive-3smc", Te=Te, K_m0=2000.0, K_mm=100.0,
                                mu=150.0, alpha=2.0, gamma=5.0, Lambda=800.0),
-            "scheme": make("scheme", "electropneumatic-rd3"),
+            "estimator": PassThrough(), "scheme": make("scheme", "electropneumatic-rd3"),
             "reference": make("reference", "electropneumatic-benchmark"),
             "Te": Te, "dt": 1e-4, "t_final": 50.0, "x0": list(INITIAL_STATE)}
 

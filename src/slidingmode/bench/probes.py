@@ -1,6 +1,8 @@
 """Measurements that need a fresh process: time to the first step, peak memory.
 
-Run as ``python -m benchmarks.probes MODE LOOP``; prints one JSON object.
+Run as ``python <this file> MODE LOOP``; prints one JSON object. The bench runs
+it as a script: ``python -m slidingmode.bench.probes`` would import
+``slidingmode`` before the clock starts (fine for ``long``, not ``first-step``).
 
 ``first-step``
     import slidingmode, build the loop and simulate one sample: the seconds of
@@ -42,7 +44,7 @@ def peak_mb() -> float:
 
 def main(mode: str, arg: str) -> dict[str, float]:
     import slidingmode
-    from benchmarks.loops import LOOPS, twisting_double_integrator
+    from slidingmode.bench.loops import LOOPS, twisting_double_integrator
 
     imported = time.perf_counter()
     baseline = peak_mb()

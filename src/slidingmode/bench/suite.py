@@ -22,14 +22,11 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks import baselines, c_loops
-from benchmarks.loops import LOOPS, BenchLoop
-from slidingmode import simulate
+from slidingmode import simulate, simulate_batch
+from slidingmode.bench import baselines, c_loops
+from slidingmode.bench.loops import LOOPS, BenchLoop, counts
 from slidingmode.errors import UnknownBlockError
-from slidingmode.sim.batch import simulate_batch
-from slidingmode.sim.engine import sample_count, substeps
 
-ROOT = Path(__file__).resolve().parents[1]
 TARGETS = {"vs_c": 0.8, "vs_python": 20.0, "vs_control": 1000.0, "batch_speedup": 1.7,
            "long_peak_mb": 200.0, "first_step_warm_s": 2.0}
 #: seconds of work aimed at per timed method (the slow baselines run a few samples)
@@ -68,16 +65,21 @@ def pinned(cpu: int) -> Iterator[None]:
 
 
 def steps_of(kw: dict[str, Any], n_samples: int | None = None) -> int:
-    n = sample_count(kw["Te"], kw["t_final"]) if n_samples is None else n_samples
-    return n * substeps(kw["Te"], kw["dt"])
+    n, m_sub = counts(kw)
+    return (n if n_samples is None else n_samples) * m_sub
 
 
 def probe(mode: str, arg: str, cache_dir: str) -> dict[str, float]:
-    """Run ``benchmarks.probes`` in a new process with the numba cache in ``cache_dir``."""
-    env = os.environ | {"NUMBA_CACHE_DIR": cache_dir, "PYTHONPATH": str(ROOT)}
+    """Run :mod:`slidingmode.bench.probes` in a new process with the numba cache in
+    ``cache_dir``.
+
+    It runs as a script, not with ``-m``, which would import ``slidingmode``
+    before the probe's clock starts.
+    """
+    env = os.environ | {"NUMBA_CACHE_DIR": cache_dir}
     env.pop("SLIDINGMODE_CACHE_DIR", None)
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "benchmarks.probes", mode, arg], cwd=ROOT,
+    proc = subprocess.run([sys.executable, str(Path(__file__).with_name("probes.py")), mode, arg],
                           env=env, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
@@ -87,8 +89,8 @@ def probe(mode: str, arg: str, cache_dir: str) -> dict[str, float]:
 
 def slow_samples(rate_guess: float, kw: dict[str, Any], budget: float) -> int:
     """Samples to run a slow method for about ``budget`` seconds."""
-    per_sample = substeps(kw["Te"], kw["dt"]) / rate_guess
-    return max(5, min(sample_count(kw["Te"], kw["t_final"]), int(budget / per_sample)))
+    n, m_sub = counts(kw)
+    return max(5, min(n, int(budget / (m_sub / rate_guess))))
 
 
 def time_python(kw: dict[str, Any], quick: bool) -> dict[str, Any]:
@@ -111,12 +113,12 @@ def time_baseline(kw: dict[str, Any], name: str, quick: bool) -> dict[str, Any]:
     except ImportError as exc:
         return {"unavailable": f"not installed ({exc.name}); pip install 'slidingmode[bench]'"}
     n = slow_samples(guess, kw, BUDGET[name] / (4 if quick else 1))
+    reference = simulate(**(kw | {"t_final": n * kw["Te"]}))
     t0 = time.thread_time()
-    x_end = baselines.per_sample(kw, n, integrate)
+    x_end = baselines.per_sample(kw, reference, integrate)
     seconds = time.thread_time() - t0
-    reference = simulate(**(kw | {"t_final": n * kw["Te"]})).x_final
     return {"steps_per_s": steps_of(kw, n) / seconds, "seconds": seconds, "samples": n,
-            "max_abs_diff_x_final": float(np.max(np.abs(x_end - reference)))}
+            "max_abs_diff_x_final": float(np.max(np.abs(x_end - reference.x_final)))}
 
 
 def time_engine_and_c(loop: BenchLoop, kw: dict[str, Any],
@@ -125,25 +127,32 @@ def time_engine_and_c(loop: BenchLoop, kw: dict[str, Any],
 
     Each round times both on each core in turn (the C child inherits the
     pinning): on a shared host one core can run 1.6x slower than the other for
-    seconds, which would otherwise count against whichever ran there.
+    seconds, which would otherwise count against whichever ran there. Without a
+    working C compiler the C side says why it is unavailable and the engine is
+    timed alone.
     """
     single = simulate(**kw)
     engine_s = best_cpu(lambda: simulate(**kw), rounds)
+    run: c_loops.CRun | None = None
     if loop.c_program is None or loop.c_args is None:
         c: dict[str, Any] = {"unavailable": "no C version of this loop is written yet"}
     elif c_loops.compiler() is None:
-        c = {"unavailable": "no C compiler found (set CC or install cc)"}
+        c = {"unavailable": "no C compiler found: set CC or install cc to compare with C"}
     else:
-        c_args = (loop.c_program, sample_count(kw["Te"], kw["t_final"]),
-                  substeps(kw["Te"], kw["dt"]), kw["Te"], kw["dt"], loop.c_args(kw),
+        c_args = (loop.c_program, *counts(kw), kw["Te"], kw["dt"], loop.c_args(kw),
                   kw["plant"].n_states)
-        run = c_loops.run(*c_args, repeats=3)
-        for _ in range(rounds):
-            for cpu in cores():
-                with pinned(cpu):
+        try:
+            run = c_loops.run(*c_args, repeats=3)
+        except RuntimeError as exc:
+            c = {"unavailable": f"the C loop did not build or run: {exc}"}
+    for _ in range(rounds):
+        for cpu in cores():
+            with pinned(cpu):
+                if run is not None:
                     again = c_loops.run(*c_args, repeats=3)
                     run = again if again.seconds < run.seconds else run
-                    engine_s = min(engine_s, best_cpu(lambda: simulate(**kw), 1))
+                engine_s = min(engine_s, best_cpu(lambda: simulate(**kw), 1))
+    if run is not None:
         c = {"steps_per_s": steps_of(kw) / run.seconds, "seconds": run.seconds,
              "compiler": f"{c_loops.compiler()} {' '.join(c_loops.FLAGS)}",
              "max_abs_diff_x_final": float(np.max(np.abs(np.array(run.x_final)
@@ -178,12 +187,10 @@ def time_loop(loop: BenchLoop, quick: bool) -> dict[str, Any]:
 def batch_scaling(n_runs: int, quick: bool) -> dict[str, Any]:
     """``n_runs`` runs of loop (a) over Table 5.1's 80 s from random starts, on one
     thread and on every core; the best wall time of alternating rounds."""
-    from slidingmode.sim.batch import default_workers
-
     kw = LOOPS["a"].build() | {"t_final": 20.0 if quick else 80.0}
     x0 = np.random.default_rng(0).uniform(-10.0, 10.0, (n_runs, 2))
-    cores = default_workers()
-    times = {1: float("inf"), cores: float("inf")}
+    n_cores = len(cores()) if cores() != [-1] else os.cpu_count() or 1
+    times = {1: float("inf"), n_cores: float("inf")}
     cpu = {}
     simulate_batch(**(kw | {"t_final": kw["Te"] * 10}))  # compile or load the loop
     for _ in range(3):
@@ -195,9 +202,9 @@ def batch_scaling(n_runs: int, quick: bool) -> dict[str, Any]:
                 times[workers], cpu[workers] = wall, time.process_time() - c0
     steps = n_runs * steps_of(kw)
     # CPU seconds per wall second: how many cores the run kept busy, whatever else ran
-    return {"runs": n_runs, "cores": cores, "steps": steps, "seconds_1": times[1],
-            f"seconds_{cores}": times[cores], "steps_per_s": steps / times[cores],
-            "speedup": times[1] / times[cores], "cores_busy": cpu[cores] / times[cores],
+    return {"runs": n_runs, "cores": n_cores, "steps": steps, "seconds_1": times[1],
+            f"seconds_{n_cores}": times[n_cores], "steps_per_s": steps / times[n_cores],
+            "speedup": times[1] / times[n_cores], "cores_busy": cpu[n_cores] / times[n_cores],
             "all_ok": bool((res.metrics["status"] == "ok").all())}
 
 

@@ -1,1 +1,0 @@
-"""Benchmarks of the slidingmode engine, run by ``slidingmode bench`` (not tests)."""
