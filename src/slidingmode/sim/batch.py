@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-from slidingmode import validation
+from slidingmode import shakedown, validation
 from slidingmode.controllers.base import Controller
 from slidingmode.differentiators.base import Estimator
 from slidingmode.errors import ParameterError
@@ -271,6 +271,7 @@ def simulate_batch(
                 estimator=copy.deepcopy(estimators[i]), scheme=copy.deepcopy(schemes[i]),
                 reference=references[i], noise=noises[i], method=method, limits=limits,
                 path=path)
+            shakedown.run(loops[key], x0s[i])
         loop = loops[key]
         blocks = {"plant": plants[i], "controller": controllers[i], "estimator": estimators[i],
                   "scheme": schemes[i], "reference": references[i]}

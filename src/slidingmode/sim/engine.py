@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from slidingmode import validation
-from slidingmode.block import is_compiled, python_version
+from slidingmode import shakedown, validation
+from slidingmode.block import core_of, is_compiled, python_version
 from slidingmode.controllers.base import Controller
 from slidingmode.differentiators.base import Estimator, PassThrough
 from slidingmode.errors import ParameterError, SimulationDiverged
@@ -113,6 +113,18 @@ class Loop:
         return len(self.names[group])
 
 
+def _instances(**blocks: tuple[Any, type]) -> None:
+    """Refuse a block that is not an instance of its kind (a class passed uncalled, say)."""
+    for slot, (block, kind) in blocks.items():
+        if block is None and slot not in ("plant", "controller"):
+            continue
+        if isinstance(block, type):
+            raise ParameterError(f"{slot}={block.__qualname__} is a class; pass an instance, "
+                                 f"{block.__qualname__}(...)")
+        if not isinstance(block, kind):
+            raise ParameterError(f"{slot}={block!r} must be a {kind.__name__} instance")
+
+
 def prepare(
     plant: Plant,
     controller: Controller,
@@ -129,6 +141,9 @@ def prepare(
     path: str = "auto",
 ) -> Loop:
     """Check the loop's settings, bind the blocks and pick the kernel (see :func:`simulate`)."""
+    _instances(plant=(plant, Plant), controller=(controller, Controller),
+               estimator=(estimator, Estimator), scheme=(scheme, Scheme),
+               reference=(reference, Reference))
     m_sub = substeps(Te, dt)
     n_samples = sample_count(Te, t_final)
     if not math.isclose(controller.Te, Te, rel_tol=1e-12):
@@ -150,8 +165,10 @@ def prepare(
              "w": plant.input_names, "r": ("r", "r_dot", "r_ddot", "r_dddot"),
              "info": tuple(controller.info_names)}
 
-    blocks = [plant.rhs_core, plant.measure_core, plant.project_core, estimator.core,
-              reference.core, scheme.sliding_core, scheme.actuate_core, type(controller).core]
+    blocks = [core_of(type(block), name) for block, name in (
+        (plant, "rhs_core"), (plant, "measure_core"), (plant, "project_core"),
+        (estimator, "core"), (reference, "core"), (scheme, "sliding_core"),
+        (scheme, "actuate_core"), (controller, "core"))]
     compiled = all(is_compiled(fn) for fn in blocks)
     if path == "compiled" and not compiled:
         plain = [getattr(fn, "__qualname__", repr(fn)) for fn in blocks if not is_compiled(fn)]
@@ -222,7 +239,9 @@ class Workspace:
         # a sample's writes then fall on neighbouring memory
         widths = {"t": 1, **{g: loop.size(g) for g in ("x", "y", "z", "s", "u", "w")},
                   "r": N_DERIVATIVES, "info": loop.size("info")}
-        rows = np.zeros((n_rec, sum(widths.values())))
+        # at least two rows: numpy flags a one-row view contiguous, and numba would
+        # compile the loop a second time for that layout (a batch records one row)
+        rows = np.zeros((max(n_rec, 2), sum(widths.values())))
         self.rec, start = {}, 0
         for group, width in widths.items():
             self.rec[group] = rows[:, start:start + width]
@@ -375,6 +394,7 @@ def simulate(
     decimate = validation.integer("decimate", decimate, minimum=1)
     record_steps = validation.integer("record_steps", record_steps, minimum=0)
     x = initial_state(plant, x0)
+    shakedown.run(loop, x)
     blocks = {"plant": plant, "controller": controller, "estimator": estimator,
               "scheme": scheme, "reference": reference}
     record = provenance.run_record(
