@@ -165,7 +165,9 @@ def checked_call(where: str, fn: Callable[..., Any], t: float | None, args: Sequ
     finite_inputs = all(np.isfinite(a.values).all() for a in args if a.role in (INPUT, STATE))
     lead = () if t is None else (t,)
     try:
-        result = pure_python(fn)(*lead, *probes)
+        # the compiled cores divide by zero silently (numpy's error model): so does this
+        with np.errstate(all="ignore"):
+            result = pure_python(fn)(*lead, *probes)
     except BlockError:
         raise
     except Exception as exc:
