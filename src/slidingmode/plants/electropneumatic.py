@@ -10,7 +10,7 @@ import numpy as np
 from slidingmode.block import as_params
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
-from slidingmode.params import Param, anything, nonnegative, one_of, positive
+from slidingmode.params import Param, Signal, anything, nonnegative, one_of, positive
 from slidingmode.plants.base import Plant
 from slidingmode.plants.end_stops import stop_acceleration, stop_projection
 from slidingmode.plants.pneumatic_flow import chamber_mass_flow, flow_from
@@ -123,8 +123,12 @@ class Electropneumatic(Plant):
     ``beta(p_N, -sign(w))`` (the N valve is driven by ``-w``).
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("p_P", "p_N", "v", "y")
-    input_names: ClassVar[tuple[str, ...]] = ("w",)
+    state_names: ClassVar[tuple[str, ...]] = (
+        Signal("p_P", "pressure of chamber P (9.1)", "Pa"),
+        Signal("p_N", "pressure of chamber N (9.1)", "Pa"),
+        Signal("v", "piston velocity (9.1)", "m/s"),
+        Signal("y", "piston position (9.1)", "m"))
+    input_names: ClassVar[tuple[str, ...]] = (Signal("w", "servodistributor input (9.3)", "V"),)
     rhs_core = staticmethod(electropneumatic_rhs)
     measure_core = staticmethod(electropneumatic_measure)
     project_core = staticmethod(electropneumatic_stop)

@@ -7,7 +7,7 @@ from typing import ClassVar
 
 from slidingmode.compiled import compiled
 from slidingmode.errors import ParameterError
-from slidingmode.params import Param, nonnegative, positive, reals_of
+from slidingmode.params import Param, Signal, nonnegative, positive, reals_of
 from slidingmode.plants.base import Plant
 from slidingmode.plants.end_stops import stop_acceleration, stop_projection
 from slidingmode.registry import register
@@ -104,9 +104,15 @@ class Helicopter3DOF(Plant):
         K_m of Table 10.2 (Theorem 10.1 asks K_m > dphi_M).
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("epsilon", "epsilon_dot", "theta", "theta_dot",
-                                              "psi", "psi_dot")
-    input_names: ClassVar[tuple[str, ...]] = ("V_f", "V_b")
+    state_names: ClassVar[tuple[str, ...]] = (
+        Signal("epsilon", "elevation angle, (10.2)", "rad"),
+        Signal("epsilon_dot", "elevation rate", "rad/s"),
+        Signal("theta", "pitch angle, (10.2)", "rad"),
+        Signal("theta_dot", "pitch rate", "rad/s"),
+        Signal("psi", "travel angle, (10.2)", "rad"),
+        Signal("psi_dot", "travel rate", "rad/s"))
+    input_names: ClassVar[tuple[str, ...]] = (Signal("V_f", "front motor voltage (10.1)", "V"),
+                                              Signal("V_b", "back motor voltage (10.1)", "V"))
     rhs_core = staticmethod(helicopter_rhs)
     project_core = staticmethod(helicopter_stops)
 

@@ -7,7 +7,7 @@ from typing import ClassVar
 
 from slidingmode import validation
 from slidingmode.compiled import compiled
-from slidingmode.params import Param, nonnegative, positive
+from slidingmode.params import Param, Signal, nonnegative, positive
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
@@ -52,7 +52,8 @@ class Pendulum(Plant):
         positive: ``R_mean > |R_sin| + |R_cos|``.
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("x1", "x2")
+    state_names: ClassVar[tuple[str, ...]] = (Signal("x1", "pendulum angle of (5.6)", "rad"),
+                                              Signal("x2", "angular velocity", "rad/s"))
     rhs_core = staticmethod(pendulum_rhs)
 
     m = Param("load mass m (1 kg, Section 5.2.1)", default=1.0, unit="kg", check=positive)

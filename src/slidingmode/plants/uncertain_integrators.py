@@ -9,7 +9,7 @@ from slidingmode import validation
 from slidingmode.compiled import compiled
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.numerics import sign
-from slidingmode.params import Check, Param
+from slidingmode.params import Check, Param, Signal
 from slidingmode.plants.base import Plant
 from slidingmode.registry import register
 
@@ -51,7 +51,8 @@ class UncertainDoubleIntegrator(Plant):
         when the perturbation grows.
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("z1", "z2")
+    state_names: ClassVar[tuple[str, ...]] = (Signal("z1", "sliding variable of (7.2)"),
+                                              Signal("z2", "its derivative"))
     rhs_core = staticmethod(uncertain_double_integrator_rhs)
 
     A = Param("amplitude A of the sine part of a(t) (7.29)", default=6.0)
@@ -97,7 +98,9 @@ class TripleIntegrator(Plant):
         Perturbation ``A sin(omega t)`` (20 and 1 rad/s in (8.53): ``a_M = 20``).
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("z1", "z2", "z3")
+    state_names: ClassVar[tuple[str, ...]] = (Signal("z1", "sliding variable of (8.53)"),
+                                              Signal("z2", "its first derivative"),
+                                              Signal("z3", "its second derivative"))
     rhs_core = staticmethod(triple_integrator_rhs)
 
     b0 = Param("constant part b0 of the control gain b = b1 sin(z1) + b0 (2 in (8.53)); "
@@ -128,7 +131,7 @@ class PerturbedIntegrator(Plant):
     (the bound dphi_M of Theorem 10.1).
     """
 
-    state_names: ClassVar[tuple[str, ...]] = ("x",)
+    state_names: ClassVar[tuple[str, ...]] = (Signal("x", "sliding variable sigma of (10.15)"),)
     rhs_core = staticmethod(perturbed_integrator_rhs)
 
     A = Param("amplitude A of the uncertain term phi = A sin(omega t) + c (10.15)",
