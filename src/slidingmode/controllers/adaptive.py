@@ -20,6 +20,8 @@ from slidingmode.controllers.switching_gain import (
     SINCE,
     SMOFC,
     STARTED,
+    SWITCHING_INFO,
+    TAU_INFO,
     TWISTING_LIKE,
     apply_switching_gain,
     detect_sign_change,
@@ -32,7 +34,7 @@ from slidingmode.controllers.switching_gain import (
 from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
-from slidingmode.params import Param, nonnegative, positive
+from slidingmode.params import Param, Signal, nonnegative, positive
 from slidingmode.registry import register
 
 GAIN = SG_STATE  # state index of the adapted gain K_m (K_m^i for adaptive TWLC)
@@ -87,7 +89,8 @@ class AdaptiveSecondOrderOutputFeedback(Controller):
 
     order: ClassVar[int] = 2
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("K", "large", "K_m")
+    info_names: ClassVar[tuple[str, ...]] = (
+        *SWITCHING_INFO, Signal("K_m", "adapted small gain K_m of (7.9)"))
     core = staticmethod(adaptive_smofc_core)
 
     K_m0 = Param("initial small gain K_m(0) of (7.5)-(7.9)", check=positive)
@@ -178,7 +181,8 @@ class AdaptiveTwistingLike(Controller):
 
     order: ClassVar[int] = 2
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("K", "large", "tau", "K_m")
+    info_names: ClassVar[tuple[str, ...]] = (
+        *SWITCHING_INFO, TAU_INFO, Signal("K_m", "adapted small gain K_m of (7.21)-(7.25)"))
     core = staticmethod(adaptive_twisting_like_core)
 
     K_m0 = Param("initial small gain K_m^0 of (7.25), in (0, K_max]", check=positive)

@@ -14,7 +14,7 @@ from slidingmode.controllers.tuning import (
     warn_unmet_given,
 )
 from slidingmode.numerics import sign
-from slidingmode.params import Param, nonnegative, positive
+from slidingmode.params import Param, Signal, nonnegative, positive
 from slidingmode.registry import register
 
 
@@ -97,7 +97,9 @@ class AdaptiveFirstOrderSMC(Controller):
 
     order: ClassVar[int] = 1
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("K", "sliding")
+    info_names: ClassVar[tuple[str, ...]] = (
+        Signal("K", "adapted gain K of (1.47)-(1.49)"),
+        Signal("sliding", "1 while the detector (1.48) sees |sigma| < epsilon"))
     core = staticmethod(adaptive_first_order_core)
 
     K0 = Param("initial gain K(0) of (1.47)", check=positive)

@@ -15,7 +15,7 @@ from slidingmode.controllers.tuning import (
     warn_unmet_given,
 )
 from slidingmode.numerics import switching
-from slidingmode.params import Param, nonnegative, one_of, positive
+from slidingmode.params import Param, Signal, nonnegative, one_of, positive
 from slidingmode.registry import register
 
 SWITCHING_FUNCTIONS = ("sign", "sat", "atan", "tanh")
@@ -80,7 +80,7 @@ class FirstOrderSMC(Controller):
 
     order: ClassVar[int] = 1
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("K",)
+    info_names: ClassVar[tuple[str, ...]] = (Signal("K", "gain K of (1.18)"),)
     core = staticmethod(first_order_core)
 
     K = Param("gain K of (1.18); (1.20) asks K > a_M / b_m", check=positive)

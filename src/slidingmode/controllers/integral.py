@@ -15,12 +15,14 @@ from slidingmode.controllers.base import Controller
 from slidingmode.controllers.switching_gain import (
     PLANNED,
     SG_STATE,
+    SWITCHING_INFO,
+    TAU_INFO,
     TWISTING_LIKE,
     large_gain_ratio,
     sign_triggered_step,
 )
 from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
-from slidingmode.params import Param, nonnegative, positive
+from slidingmode.params import Param, Signal, nonnegative, positive
 from slidingmode.registry import register
 
 INTEGRAL = SG_STATE  # state index of v(kTe)
@@ -82,7 +84,9 @@ class IntegralTwistingLike(Controller):
 
     order: ClassVar[int] = 2
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("K", "large", "tau", "v", "v_dot")
+    info_names: ClassVar[tuple[str, ...]] = (
+        *SWITCHING_INFO, TAU_INFO, Signal("v", "integral term v(kTe) of (10.17)"),
+        Signal("v_dot", "its derivative u(kTe), the TWLC law on sigma (10.17)-(10.18)"))
     core = staticmethod(integral_twisting_like_core)
 
     K_m = Param("small gain K_m of the switched v' = u(kTe) (10.18)-(10.19); Theorem 10.1 asks "

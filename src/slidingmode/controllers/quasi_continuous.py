@@ -15,7 +15,7 @@ from slidingmode.controllers.tuning import (
 )
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
-from slidingmode.params import Param, nonnegative, positive, reals_of, whole
+from slidingmode.params import Param, Signal, nonnegative, positive, reals_of, whole
 from slidingmode.registry import register
 
 # beta_1, ..., beta_{r-1} of Levant (2005b) for r <= 3; (1.43)-(1.44) leave them free.
@@ -85,7 +85,9 @@ class QuasiContinuous(Controller):
     ``phi_i = 0`` as well and ``psi_i`` is taken as 0.
     """
 
-    info_names: ClassVar[tuple[str, ...]] = ("psi", "N")
+    info_names: ClassVar[tuple[str, ...]] = (
+        Signal("psi", "psi_{r-1,r} of (1.41)-(1.42), u = -alpha psi"),
+        Signal("N", "its normalising term N_{r-1,r} (1.42)"))
     core = staticmethod(quasi_continuous_core)
 
     alpha = Param("gain alpha of (1.42), large enough depending on a_M, b_m, b_M",

@@ -16,7 +16,7 @@ from slidingmode.controllers.tuning import (
 )
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign, spow
-from slidingmode.params import Param, nonnegative, positive, real
+from slidingmode.params import Param, Signal, nonnegative, positive, real
 from slidingmode.registry import register
 
 
@@ -98,7 +98,9 @@ class SuperTwisting(Controller):
 
     order: ClassVar[int] = 2
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("u1", "limited")
+    info_names: ClassVar[tuple[str, ...]] = (
+        Signal("u1", "integral term u1 of (1.37)-(1.38)"),
+        Signal("limited", "1 when |u| > U_M and u1' = -u pulls the input back (1.38)"))
     core = staticmethod(super_twisting_core)
 
     lam = Param("lambda of (1.38) ('lambda' is a Python keyword); Levant's bound in conditions()",

@@ -35,7 +35,7 @@ from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
 from slidingmode.errors import ParameterError
 from slidingmode.numerics import sign
-from slidingmode.params import Param, greater_than, nonnegative, one_of, positive
+from slidingmode.params import Param, Signal, greater_than, nonnegative, one_of, positive
 from slidingmode.registry import register
 
 # T_H policies (params[2]).
@@ -193,6 +193,13 @@ def resolve_bounds(ctrl: Controller) -> Bounds | None:
     return bounds
 
 
+#: the info entries every member of the family writes first, (3.1)-(3.2)
+SWITCHING_INFO = (Signal("K", "applied gain, K_m or gamma K_m (3.1)-(3.2)"),
+                  Signal("large", "1 on the samples of T_H, where the large gain is applied"))
+#: the large-gain duration of the sign-triggered members
+TAU_INFO = Signal("tau", "duration tau_i of the large gain planned in this interval (4.5)", "s")
+
+
 class SwitchingGainController(Controller, abstract=True):
     """Shared parameters of the switching-gain family: ``K_m``, ``gamma`` and the bounds.
 
@@ -201,7 +208,7 @@ class SwitchingGainController(Controller, abstract=True):
     Subclasses say their T_H policy by :meth:`policy`.
     """
 
-    info_names: ClassVar[tuple[str, ...]] = ("K", "large")
+    info_names: ClassVar[tuple[str, ...]] = SWITCHING_INFO
     core = staticmethod(switching_gain_core)
     order: ClassVar[int] = 2
 
@@ -338,7 +345,7 @@ class SignTriggered(SwitchingGainController, abstract=True):
     """Base of 2SMOFC and TWLC: the large gain starts at each detected sign change of z1."""
 
     needs: ClassVar[int] = 1
-    info_names: ClassVar[tuple[str, ...]] = ("K", "large", "tau")
+    info_names: ClassVar[tuple[str, ...]] = (*SWITCHING_INFO, TAU_INFO)
 
 
 @register("controller", "2smofc")

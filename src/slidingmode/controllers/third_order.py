@@ -19,6 +19,7 @@ from slidingmode.controllers.switching_gain import (
     SG_STATE,
     SMOFC,
     STARTED,
+    SWITCHING_INFO,
     large_gain_ratio,
     resolve_bounds,
     sign_triggered_step,
@@ -26,7 +27,7 @@ from slidingmode.controllers.switching_gain import (
 )
 from slidingmode.controllers.tuning import SETUP_STACKLEVEL, Bounds, Condition
 from slidingmode.numerics import spow
-from slidingmode.params import Param, nonnegative, positive
+from slidingmode.params import Param, Signal, nonnegative, positive
 from slidingmode.registry import register
 
 GAIN = SG_STATE  # state index of K_m
@@ -71,7 +72,10 @@ class ThirdOrderBase(Controller, abstract=True):
 
     order: ClassVar[int] = 3
     needs: ClassVar[int] = 2
-    info_names: ClassVar[tuple[str, ...]] = ("K", "large", "layer", "sigma_bar", "K_m")
+    info_names: ClassVar[tuple[str, ...]] = (
+        *SWITCHING_INFO, Signal("layer", "1 in the first layer (8.5), 2 in the second"),
+        Signal("sigma_bar", "internal sliding variable of (8.8)-(8.9)"),
+        Signal("K_m", "small gain K_m, adapted by (8.38) in adaptive 3SMC"))
     core = staticmethod(third_order_core)
 
     K_m0: float
