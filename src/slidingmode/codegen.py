@@ -10,16 +10,24 @@ next process.
 The module's name digests the source files of everything it embeds: numba's
 cache watches only the generated file, so an edit of any embedded function
 must give a new module.
+
+Threads and processes share the folder. A module is published once, by a hard
+link that never replaces what another process published; its content is
+compared with the text it must hold before it is executed (a stale or damaged
+file is rewritten); it enters ``sys.modules`` only once it has been executed,
+under a lock, so no thread sees it half loaded. A folder that other users can
+write to is refused: numba loads pickled code from it.
 """
 
 from __future__ import annotations
 
 import functools
 import hashlib
-import importlib.util
 import inspect
 import os
+import stat
 import sys
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
@@ -30,9 +38,14 @@ from numba.core.registry import CPUDispatcher
 
 from slidingmode import compiled
 from slidingmode.atomic import write_text
+from slidingmode.errors import ConfigError
 
 #: the start of every generated module's name (each composition adds its own word)
 PREFIX = "_slidingmode_"
+
+# held while a module is written and executed; re-entrant because executing a
+# generated module may import another one
+_LOCK = threading.RLock()
 
 
 def cache_dir() -> Path:
@@ -138,28 +151,72 @@ def generated_module(prefix: str, key: str, embedded: tuple[Any, ...],
     embedded : tuple
         The compiled functions the module embeds; their sources join the name.
     source : callable
-        Returns the module's text; called only when the file does not exist yet
-        (rewriting it would change its mtime and void numba's cache).
+        Returns the module's text, which the file must hold; the file is written
+        only when absent or different (rewriting it would change its mtime and
+        void numba's cache).
 
     Returns None when an embedded function has no source file or the cache folder
-    cannot be written: the caller then compiles without the disk cache.
+    cannot be written: the caller then compiles without the disk cache. Raises
+    :class:`~slidingmode.errors.ConfigError` for a folder others can write to
+    (:func:`prepare_folder`).
     """
     sources = source_digest(embedded)
     if sources is None:
         return None
     name = f"{prefix}_{hashlib.sha256((key + sources).encode()).hexdigest()[:24]}"
-    if name in sys.modules:
-        return sys.modules[name]
-    path = cache_dir() / f"{name}.py"
+    with _LOCK:
+        if name in sys.modules:
+            return sys.modules[name]
+        folder = cache_dir()
+        path = folder / f"{name}.py"
+        text = source().encode()
+        try:
+            prepare_folder(folder)
+            _publish(path, text)
+        except OSError:
+            return None
+        module = ModuleType(name)
+        module.__file__ = str(path)
+        # the verified bytes are executed, not the file read again
+        exec(compile(text, str(path), "exec"), module.__dict__)
+        sys.modules[name] = module
+        return module
+
+
+def prepare_folder(folder: Path) -> None:
+    """Create ``folder`` and numba's ``__pycache__`` in it (mode 0o700) if absent, and
+    refuse them when other users can write to them.
+
+    Raises
+    ------
+    ConfigError
+        When a folder is owned by another user, writable by everyone, or writable
+        by a group other than the user's own: numba loads pickled code from it.
+    """
+    for part in (folder, folder / "__pycache__"):
+        part.mkdir(mode=0o700, parents=True, exist_ok=True)
+        info = part.stat()
+        shared = (info.st_uid != os.geteuid() or info.st_mode & stat.S_IWOTH
+                  or (info.st_mode & stat.S_IWGRP and info.st_gid != os.getegid()))
+        if shared:
+            raise ConfigError(
+                f"cache folder {part} (mode {stat.filemode(info.st_mode)}, owner uid "
+                f"{info.st_uid}) can be written by other users; the compiled loops are "
+                "loaded from it: run chmod go-w on it, or set SLIDINGMODE_CACHE_DIR to a "
+                "folder of your own")
+
+
+def _publish(path: Path, text: bytes) -> None:
+    """Make ``path`` hold exactly ``text``: published once, never replaced while right."""
     try:
-        if not path.exists():
-            write_text(path, source())
-    except OSError:
-        return None
-    spec = importlib.util.spec_from_file_location(name, path)
-    if spec is None or spec.loader is None:
-        return None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
+        if path.read_bytes() == text:
+            return
+    except FileNotFoundError:
+        try:
+            write_text(path, text.decode(), exclusive=True)
+            return
+        except FileExistsError:  # another process published it first: check its copy
+            if path.read_bytes() == text:
+                return
+    # a damaged or foreign file under the name: replace it with the right text
+    write_text(path, text.decode())
