@@ -14,6 +14,7 @@ from slidingmode import (
 )
 from slidingmode._version import __version__
 from slidingmode.checker import check_block
+from slidingmode.digital import DigitalController
 from slidingmode.errors import (
     BlockError,
     ConfigError,
@@ -22,13 +23,16 @@ from slidingmode.errors import (
     TheoremConditionWarning,
 )
 from slidingmode.sim import BatchResult, Noise, SimResult, load_run, simulate, simulate_batch
+from slidingmode.stepper import PlantStepper
 
 __all__ = [
     "BatchResult",
     "BlockError",
     "ConfigError",
+    "DigitalController",
     "Noise",
     "ParameterError",
+    "PlantStepper",
     "SimResult",
     "SimulationDiverged",
     "TheoremConditionWarning",

@@ -1,0 +1,190 @@
+"""DigitalController: the controller side of the sampled-data loop, one sample at a time.
+
+The simulator's kernel (:mod:`slidingmode.sim.kernel`) runs, at each sample
+``t_k = k Te``, after the sensor::
+
+    z = estimator(t_k, y)          core           (reset_core from the first sample)
+    r = reference(t_k)             core
+    s = sliding(t_k, z, r)         sliding_core
+    u = controller(t_k, s)         core
+    w = actuate(t_k, z, r, u)      actuate_core
+
+:class:`DigitalController` calls the same cores of the same blocks in the same
+order on arrays of its own, so that a rig, a real-time loop
+(:func:`slidingmode.realtime.run`) or a loop of your own computes the
+commands ``simulate()`` computes: fed the measurements a run recorded
+(``result.y``), its commands are the run's ``result.w`` bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from slidingmode.block import core_of
+from slidingmode.controllers.base import Controller
+from slidingmode.differentiators.base import Estimator, PassThrough
+from slidingmode.errors import ParameterError
+from slidingmode.plants.base import Plant
+from slidingmode.references import N_DERIVATIVES, Reference, Sines
+from slidingmode.schemes.base import LinearScheme, Scheme
+
+if TYPE_CHECKING:
+    from slidingmode.config import Run
+
+
+def _initial(block: Controller | Scheme) -> np.ndarray:
+    """A copy of the state a controller or scheme starts every run from."""
+    return block._state0.copy()
+
+
+class DigitalController:
+    """Estimator, reference, scheme and controller composed into ``step(t, y) -> w``.
+
+    Parameters
+    ----------
+    controller : Controller
+        The sampled control law; its ``Te`` is the sampling period.
+    measured : sequence of str
+        Names of the measured channels ``y`` (a plant's ``output_names``, or its
+        ``state_names`` when every state is measured).
+    inputs : sequence of str
+        Names of the plant inputs ``w``.
+    estimator, scheme, reference : optional
+        As in :func:`slidingmode.simulate`: no estimator (``z = y``), the linear
+        scheme ``s_i = z_i - r^(i)`` and the zero reference by default.
+
+    Notes
+    -----
+    The blocks are bound to each other as ``simulate`` binds them (the
+    estimator to ``measured``, the scheme to the estimates, the controller's
+    ``needs`` and ``inputs``) and keep their parameters; the states are this
+    object's own, so the blocks can serve a simulation at the same time. The
+    cores are not bounds-checked here: ``simulate`` of the same blocks runs
+    the shakedown that checks them (docs/architecture.md).
+    """
+
+    def __init__(self, controller: Controller, *, measured: Sequence[str],
+                 inputs: Sequence[str], estimator: Estimator | None = None,
+                 scheme: Scheme | None = None, reference: Reference | None = None) -> None:
+        self.controller = controller
+        self.estimator = PassThrough() if estimator is None else estimator
+        self.scheme = LinearScheme() if scheme is None else scheme
+        self.reference = Sines() if reference is None else reference
+        for slot, kind in (("controller", Controller), ("estimator", Estimator),
+                           ("scheme", Scheme), ("reference", Reference)):
+            block = getattr(self, slot)
+            if not isinstance(block, kind):
+                raise ParameterError(f"{slot}={block!r} must be a {kind.__name__} instance")
+        measured, inputs = tuple(measured), tuple(inputs)
+        z_names = tuple(self.estimator.bind(measured))
+        s_names = tuple(self.scheme.bind(z_names, controller.needs, controller.n_controls,
+                                         inputs))
+        nu = controller.n_controls
+        #: the names of each signal, as a result's ``names`` (and ``info``)
+        self.names: dict[str, tuple[str, ...]] = {
+            "y": measured, "z": z_names, "s": s_names,
+            "u": ("u",) if nu == 1 else tuple(f"u{i + 1}" for i in range(nu)),
+            "w": inputs, "r": ("r", "r_dot", "r_ddot", "r_dddot"),
+            "info": tuple(controller.info_names)}
+        # the signals of the last sample, overwritten by each step (as the kernel's)
+        self.y = np.zeros(len(measured))
+        self.z = np.zeros(len(z_names))
+        self.r = np.zeros(N_DERIVATIVES)
+        self.s = np.zeros(len(s_names))
+        self.u = np.zeros(nu)
+        self.w = np.zeros(len(inputs))
+        self.info_array = np.zeros(max(1, len(controller.info_names)))
+        self._est_reset = core_of(type(self.estimator), "reset_core")
+        self._est = core_of(type(self.estimator), "core")
+        self._ref = core_of(type(self.reference), "core")
+        self._sliding = core_of(type(self.scheme), "sliding_core")
+        self._ctrl = core_of(type(controller), "core")
+        self._actuate = core_of(type(self.scheme), "actuate_core")
+        # a fresh estimator's state is zeros until reset_core fills it from y0
+        self._est_state = np.zeros_like(self.estimator.state)
+        self._scheme_state = _initial(self.scheme)
+        self._ctrl_state = _initial(controller)
+        self._first = True
+
+    @classmethod
+    def for_plant(cls, plant: Plant, controller: Controller, *,
+                  estimator: Estimator | None = None, scheme: Scheme | None = None,
+                  reference: Reference | None = None) -> DigitalController:
+        """The controller of ``plant``'s loop: its measured channels and inputs by name."""
+        if not isinstance(plant, Plant):
+            raise ParameterError(f"plant={plant!r} must be a Plant instance")
+        return cls(controller, measured=plant.output_names or plant.state_names,
+                   inputs=plant.input_names, estimator=estimator, scheme=scheme,
+                   reference=reference)
+
+    @classmethod
+    def from_run(cls, run: Run | str | Path) -> DigitalController:
+        """The controller of a run file (a path, or a :class:`slidingmode.config.Run`)."""
+        if isinstance(run, str | Path):
+            from slidingmode.config import build, load_config
+
+            run = build(load_config(run))
+        return cls.for_plant(run.plant, run.controller, estimator=run.estimator,
+                             scheme=run.scheme, reference=run.reference)
+
+    @property
+    def Te(self) -> float:
+        """The sampling period, the controller's."""
+        return float(self.controller.Te)
+
+    def reset(self) -> None:
+        """Restore the initial states; the next :meth:`step` is a first sample again
+        (the estimator then starts from its measurement, as the simulator's does)."""
+        self._est_state[:] = 0.0
+        self._scheme_state[:] = _initial(self.scheme)
+        self._ctrl_state[:] = _initial(self.controller)
+        self.info_array[:] = 0.0
+        self._first = True
+
+    def step(self, t: float, y: ArrayLike) -> np.ndarray:
+        """One sample: the measurement ``y`` taken at ``t = k Te`` in, the plant input out.
+
+        Parameters
+        ----------
+        t : float
+            The sample time ``k Te`` (the simulator's ``t_k``).
+        y : array_like
+            The measurement as the sensor gives it (noise and quantization
+            included), one value per name of ``names["y"]``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The command ``w`` to hold until ``t + Te`` (a new array).
+        """
+        values = np.asarray(y, dtype=np.float64).ravel()
+        if values.size != self.y.size:
+            raise ValueError(f"y has {values.size} values; the loop measures {self.y.size} "
+                             f"({', '.join(self.names['y'])})")
+        self.y[:] = values
+        t = float(t)
+        est, scheme, ctrl = self.estimator, self.scheme, self.controller
+        if self._first:
+            self._est_reset(self.y, est.params, self._est_state)
+            self._first = False
+        self._est(t, self.y, est.params, self._est_state, self.z)
+        self._ref(t, self.reference.params, self.r)
+        self._sliding(t, self.z, self.r, scheme.params, self._scheme_state, self.s)
+        self._ctrl(t, self.s, ctrl.params, self._ctrl_state, self.info_array, self.u)
+        self._actuate(t, self.z, self.r, self.u, scheme.params, self._scheme_state, self.w)
+        return self.w.copy()
+
+    @property
+    def info(self) -> Mapping[str, float]:
+        """The controller's internal signals after the last step, by name."""
+        return {n: float(v) for n, v in zip(self.names["info"], self.info_array, strict=False)}
+
+    def signals(self) -> dict[str, Any]:
+        """The signals of the last step by group (``y z r s u w info``), as arrays."""
+        return {"y": self.y, "z": self.z, "r": self.r, "s": self.s, "u": self.u, "w": self.w,
+                "info": self.info_array}
