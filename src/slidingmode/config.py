@@ -41,20 +41,21 @@ The sidecar of every result holds the run in this format
 from __future__ import annotations
 
 import inspect
+import math
+import re
 import tomllib
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
-    NonNegativeInt,
-    PositiveFloat,
-    PositiveInt,
+    Strict,
     ValidationError,
     model_validator,
 )
@@ -74,6 +75,40 @@ from slidingmode.sim.noise import Noise
 from slidingmode.sim.result import SimResult
 
 
+def _not_a_boolean(value: Any) -> Any:
+    # TOML's true is not a number: pydantic would read it as 1
+    if isinstance(value, bool):
+        raise ValueError("must be a number, not a boolean")
+    return value
+
+
+#: a number of the file: an integer or a float, never a boolean nor a numeric string
+Real = Annotated[float, Strict(), BeforeValidator(_not_a_boolean)]
+PositiveReal = Annotated[Real, Field(gt=0)]
+NonNegativeReal = Annotated[Real, Field(ge=0)]
+#: a whole number of the file, never a boolean nor a float
+Whole = Annotated[int, Strict(), BeforeValidator(_not_a_boolean)]
+PositiveWhole = Annotated[Whole, Field(gt=0)]
+NonNegativeWhole = Annotated[Whole, Field(ge=0)]
+
+#: the most integration steps a run can count exactly (the loop's times are k * dt)
+MAX_STEPS = 2**53
+
+
+def read_toml(path: Path, what: str) -> dict[str, Any]:
+    """The table of the TOML file ``path``; a :class:`ConfigError` naming the file and
+    ``what`` it should hold when it cannot be read, is not UTF-8 or is not TOML."""
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: the {what} is not UTF-8 text (byte "
+                          f"0x{exc.object[exc.start]:02x} at offset {exc.start})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: malformed TOML: {exc}") from None
+
+
 class BlockSpec(BaseModel):
     """A block table: its registered ``id`` and its parameters."""
 
@@ -90,8 +125,8 @@ class NoiseSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     kind: Literal["none", "uniform", "gaussian"] = "none"
-    amplitude: float | list[float] = 0.0
-    quantization: float | list[float] = 0.0
+    amplitude: Real | list[Real] = 0.0
+    quantization: Real | list[Real] = 0.0
 
 
 class BoundsSpec(BaseModel):
@@ -101,12 +136,12 @@ class BoundsSpec(BaseModel):
     """
 
     model_config = ConfigDict(extra="forbid")
-    a_M: float | None = Field(default=None, ge=0)
-    b_m: PositiveFloat | None = None
-    b_M: PositiveFloat | None = None
-    C: float | None = Field(default=None, ge=0)
-    dphi_M: float | None = Field(default=None, ge=0)
-    noise_M: float | None = Field(default=None, ge=0)
+    a_M: NonNegativeReal | None = None
+    b_m: PositiveReal | None = None
+    b_M: PositiveReal | None = None
+    C: NonNegativeReal | None = None
+    dphi_M: NonNegativeReal | None = None
+    noise_M: NonNegativeReal | None = None
 
     @model_validator(mode="after")
     def _ordered(self) -> BoundsSpec:
@@ -119,8 +154,15 @@ class MetricsSpec(BaseModel):
     """The ``[metrics]`` table: steady-state window and convergence band."""
 
     model_config = ConfigDict(extra="forbid")
-    window: tuple[float, float] | None = None
-    band: PositiveFloat | None = None
+    window: tuple[NonNegativeReal, NonNegativeReal] | None = None
+    band: PositiveReal | None = None
+
+    @model_validator(mode="after")
+    def _ordered(self) -> MetricsSpec:
+        if self.window is not None and not self.window[1] >= self.window[0]:
+            raise ValueError(f"metrics.window={list(self.window)} must have window[0] <= "
+                             "window[1]")
+        return self
 
 
 class RunConfig(BaseModel):
@@ -133,30 +175,70 @@ class RunConfig(BaseModel):
     scheme: BlockSpec | None = None
     reference: BlockSpec | None = None
     noise: NoiseSpec = NoiseSpec()
-    Te: PositiveFloat
-    dt: PositiveFloat
-    t_final: PositiveFloat
-    x0: list[float] = Field(min_length=1)
-    seed: int | None = 0
+    Te: PositiveReal
+    dt: PositiveReal
+    t_final: PositiveReal
+    x0: list[Real] = Field(min_length=1)
+    seed: NonNegativeWhole | None = 0
     method: Literal["rk4", "euler"] = "rk4"
-    decimate: PositiveInt = 1
-    record_steps: NonNegativeInt = 0
-    limits: dict[str, PositiveFloat] | None = None
+    decimate: PositiveWhole = 1
+    record_steps: NonNegativeWhole = 0
+    limits: dict[str, PositiveReal] | None = None
     bounds: BoundsSpec = BoundsSpec()
     metrics: MetricsSpec = MetricsSpec()
 
+    @model_validator(mode="after")
+    def _runnable(self) -> RunConfig:
+        # what the loop would find only once it runs (or after it, for the window)
+        steps = self.t_final / self.dt
+        if not steps <= MAX_STEPS:
+            name, value = ("dt", self.dt) if steps < float("inf") else ("t_final", self.t_final)
+            raise ValueError(f"{name}={value!r}: t_final/dt = {steps:.3g} integration steps; "
+                             f"a run counts at most 2**53 = {MAX_STEPS:.3g} exactly")
+        window = self.metrics.window
+        if window is not None and window[1] > self.t_final:
+            raise ValueError(f"metrics.window={list(window)} must lie within [0, t_final] = "
+                             f"[0, {self.t_final!r}]")
+        if window is not None:
+            # the recorded samples are at k Te decimate, k Te < t_final (the engine's rule)
+            period = self.Te * self.decimate
+            recorded = math.ceil(math.floor(self.t_final / self.Te + 1e-9) / self.decimate)
+            first = max(0, math.ceil((window[0] - 1e-12) / period - 1e-9))
+            if first >= recorded or first * period > window[1] + 1e-12:
+                raise ValueError(f"metrics.window={list(window)} holds no recorded sample (one "
+                                 f"every Te*decimate = {period:g} s from 0 to "
+                                 f"{(recorded - 1) * period:g} s)")
+        return self
 
-def _format_validation(source: str, err: ValidationError) -> str:
-    lines = [f"{source}: invalid run configuration"]
+
+# a union's branch in an error's location (``amplitude.list[float].0``), not a field
+_BRANCH = re.compile(r"^(float|int|str|bool|none|list\[.*\]|tuple\[.*\]|dict\[.*\]"
+                     r"|function-.*|constrained-.*)$")
+
+
+def format_validation(source: str, err: ValidationError) -> str:
+    """One line per faulty field, ``source: field=value: what is wrong``, first the
+    first field in file order: the first line alone names the field and its value."""
+    lines: dict[str, str] = {}
     for e in err.errors():
-        loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
-        if e["type"] == "missing":
-            lines.append(f"  {loc}: missing; expected {loc} to be given")
+        loc = ""
+        for part in e["loc"]:
+            if isinstance(part, int):
+                loc += f"[{part}]"
+            elif not _BRANCH.match(part):
+                loc += f".{part}" if loc else part
+        msg = e["msg"].removeprefix("Value error, ")
+        if loc in lines:  # another branch of a union: the first says it
+            continue
+        if not loc or msg.startswith(loc):  # a check across fields: its message names them
+            lines[loc] = f"{source}: {msg}"
+        elif e["type"] == "missing":
+            lines[loc] = f"{source}: {loc}: missing; expected {loc} to be given"
         elif e["type"] == "extra_forbidden":
-            lines.append(f"  {loc}={e.get('input')!r}: unknown field")
+            lines[loc] = f"{source}: {loc}={e.get('input')!r}: unknown field"
         else:
-            lines.append(f"  {loc}={e.get('input')!r}: {e['msg']}")
-    return "\n".join(lines)
+            lines[loc] = f"{source}: {loc}={e.get('input')!r}: {msg}"
+    return "\n".join(lines.values())
 
 
 def parse_config(data: dict[str, Any], source: str = "config") -> RunConfig:
@@ -164,7 +246,7 @@ def parse_config(data: dict[str, Any], source: str = "config") -> RunConfig:
     try:
         return RunConfig.model_validate(data)
     except ValidationError as err:
-        raise ConfigError(_format_validation(source, err)) from None
+        raise ConfigError(format_validation(source, err)) from None
 
 
 def load_config(path: str | Path) -> RunConfig:
@@ -174,14 +256,7 @@ def load_config(path: str | Path) -> RunConfig:
     first (:func:`slidingmode.registry.search_folder`), as a script's are.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the run configuration ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: malformed TOML: {exc}") from None
+    data = read_toml(path, "run configuration")
     registry.search_folder(path.parent)
     return parse_config(data, str(path))
 

@@ -28,21 +28,30 @@ Keys are dotted paths into the run configuration (``"x0"``, ``"Te"``,
 Distributions: ``uniform = [lo, hi]``, ``loguniform = [lo, hi]``,
 ``integers = [lo, hi]`` (both ends included) and ``choice = [v1, v2, ...]``.
 
+The points are computed on demand (the grid's combination by its index, the
+random samples drawn once per process), so a sweep of 1e7 grid points costs
+no memory before it runs. A sweep of at most :data:`VALIDATE_ALL` points is
+validated point by point before the first run; a larger one has every grid
+value and its first chunk validated first, and each chunk's points before
+that chunk runs (an error names the point; the finished chunks are kept).
+
 Each chunk is run by :func:`slidingmode.sim.batch.simulate_batch` and saved
 at once (atomically) under ``<out>.chunks/``; a re-run skips the chunks already
 there. When every chunk is done they are joined into one Parquet table whose
-metadata holds the sweep definition and the package version.
+metadata holds the sweep definition and the package version. The table and
+the chunk folder are the only files a sweep writes: an existing ``out`` that
+is not a sweep table, or a chunk folder without a sweep's stamp, is refused.
 """
 
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
-import itertools
 import json
 import math
-import shutil
-import tomllib
+import os
+import re
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -52,12 +61,23 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
-from pydantic import BaseModel, ConfigDict, Field, PositiveInt, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from slidingmode import registry
 from slidingmode._version import __version__
 from slidingmode.atomic import write_json, write_with
-from slidingmode.config import MetricsSpec, Run, build, parse_config
+from slidingmode.config import (
+    MetricsSpec,
+    NonNegativeWhole,
+    PositiveWhole,
+    Real,
+    Run,
+    Whole,
+    build,
+    format_validation,
+    parse_config,
+    read_toml,
+)
 from slidingmode.errors import ConfigError, ParameterError
 from slidingmode.sim.batch import simulate_batch
 
@@ -65,6 +85,12 @@ META_DEFINITION = b"slidingmode.sweep"
 META_VERSION = b"slidingmode.version"
 META_DIGEST = b"slidingmode.sweep_digest"
 DISTRIBUTIONS = ("uniform", "loguniform", "integers", "choice")
+#: sweeps of at most this many points are validated point by point before they run
+VALIDATE_ALL = 10_000
+#: the schemes of a Dask scheduler's address that reach another process
+SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+_ADDRESS = re.compile(r"^(?:(?P<scheme>[A-Za-z][\w+.-]*)://)?(?P<host>\[[^]]*\]|[^:/\s]+)"
+                      r":(?P<port>\d{1,5})/?$")
 
 Progress = Callable[[int, int], None]
 
@@ -73,9 +99,9 @@ class Distribution(BaseModel):
     """One random parameter: exactly one of the distributions."""
 
     model_config = ConfigDict(extra="forbid")
-    uniform: tuple[float, float] | None = None
-    loguniform: tuple[float, float] | None = None
-    integers: tuple[int, int] | None = None
+    uniform: tuple[Real, Real] | None = None
+    loguniform: tuple[Real, Real] | None = None
+    integers: tuple[Whole, Whole] | None = None
     choice: list[Any] | None = Field(default=None, min_length=1)
 
     @model_validator(mode="after")
@@ -109,8 +135,8 @@ class RandomSpec(BaseModel):
     """The ``[random]`` table: ``samples`` draws of every parameter, seeded."""
 
     model_config = ConfigDict(extra="forbid")
-    samples: PositiveInt
-    seed: int = 0
+    samples: PositiveWhole
+    seed: NonNegativeWhole = 0
     parameters: dict[str, Distribution] = Field(min_length=1)
 
 
@@ -119,7 +145,7 @@ class SweepSpec(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     base: str | dict[str, Any]
-    chunk_size: PositiveInt = 64
+    chunk_size: PositiveWhole = 64
     grid: dict[str, list[Any]] = Field(default_factory=dict)
     random: RandomSpec | None = None
     metrics: MetricsSpec | None = None
@@ -138,6 +164,43 @@ class SweepSpec(BaseModel):
         return self
 
 
+@functools.lru_cache(maxsize=8)
+def _samples(random: str) -> tuple[dict[str, Any], ...]:
+    """The random samples of a ``[random]`` table (as JSON), drawn once per process in
+    the order of every earlier version: sample by sample, parameters by name."""
+    spec = RandomSpec.model_validate_json(random)
+    rng = np.random.default_rng(spec.seed)
+    names = sorted(spec.parameters)
+    return tuple({n: spec.parameters[n].draw(rng) for n in names}
+                 for _ in range(spec.samples))
+
+
+class Points(Sequence[dict[str, Any]]):
+    """The points of a sweep, each computed when asked for: every grid combination
+    (in file order, the last key fastest) with every random sample."""
+
+    def __init__(self, spec: SweepSpec) -> None:
+        self._grid = list(spec.grid.items())
+        self._samples = (({},) if spec.random is None
+                         else _samples(spec.random.model_dump_json()))
+        self._combinations = math.prod(len(values) for _, values in self._grid)
+
+    def __len__(self) -> int:
+        return self._combinations * len(self._samples)
+
+    def __getitem__(self, index: Any) -> Any:
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        if not -len(self) <= index < len(self):
+            raise IndexError(f"point {index} of a sweep of {len(self)} points")
+        combination, sample = divmod(index % len(self), len(self._samples))
+        point: dict[str, Any] = {}
+        for key, values in reversed(self._grid):
+            combination, j = divmod(combination, len(values))
+            point[key] = values[j]
+        return dict(reversed(point.items())) | self._samples[sample]
+
+
 @dataclass
 class Sweep:
     """A validated sweep: its resolved definition and its points.
@@ -147,7 +210,12 @@ class Sweep:
     """
 
     definition: dict[str, Any]
-    points: list[dict[str, Any]]
+    points: Sequence[dict[str, Any]]
+
+    @classmethod
+    def of(cls, definition: dict[str, Any]) -> Sweep:
+        """The sweep of a resolved ``definition`` (as a worker rebuilds it)."""
+        return cls(definition, Points(SweepSpec.model_validate(definition)))
 
     @property
     def chunk_size(self) -> int:
@@ -170,23 +238,6 @@ class Sweep:
                                                   (index + 1) * self.chunk_size))
 
 
-def _format_errors(source: str, err: ValidationError) -> str:
-    lines = [f"{source}: invalid sweep definition"]
-    for e in err.errors():
-        loc = ".".join(str(p) for p in e["loc"]) or "(top level)"
-        lines.append(f"  {loc}={e.get('input')!r}: {e['msg']}")
-    return "\n".join(lines)
-
-
-def _read_toml(path: Path, what: str) -> dict[str, Any]:
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: malformed TOML: {exc}") from None
-
-
 def set_path(data: dict[str, Any], key: str, value: Any) -> None:
     """``data["a"]["b"] = value`` for ``key = "a.b"``, creating the tables on the way."""
     *tables, last = key.split(".")
@@ -197,20 +248,6 @@ def set_path(data: dict[str, Any], key: str, value: Any) -> None:
             raise ConfigError(f"sweep key {key!r}: {name!r} is not a table of the run")
         node = child
     node[last] = value
-
-
-def expand(spec: SweepSpec) -> list[dict[str, Any]]:
-    """The points of ``spec``: grid combinations (in file order) times random samples."""
-    keys = list(spec.grid)
-    grid = [dict(zip(keys, combo, strict=True))
-            for combo in itertools.product(*(spec.grid[k] for k in keys))] or [{}]
-    samples: list[dict[str, Any]] = [{}]
-    if spec.random is not None:
-        rng = np.random.default_rng(spec.random.seed)
-        names = sorted(spec.random.parameters)
-        samples = [{n: spec.random.parameters[n].draw(rng) for n in names}
-                   for _ in range(spec.random.samples)]
-    return [g | r for g in grid for r in samples]
 
 
 def point_config(definition: dict[str, Any], point: dict[str, Any]) -> dict[str, Any]:
@@ -234,24 +271,49 @@ def build_point(definition: dict[str, Any], point: dict[str, Any], index: int) -
         raise type(exc)(msg) from None
 
 
-def load_sweep(path: str | Path) -> Sweep:
-    """Read, validate and expand a sweep file; every point is built once to check it."""
+def load_sweep(path: str | Path, progress: Progress | None = None) -> Sweep:
+    """Read, validate and expand a sweep file, and validate its points.
+
+    A sweep of at most :data:`VALIDATE_ALL` points has every point built once;
+    a larger one every grid value (with the other keys at their first values)
+    and the points of its first chunk, the others being built before their
+    chunk runs. ``progress(done, total)`` is called as the points are checked.
+    """
     path = Path(path)
-    data = _read_toml(path, "sweep definition")
+    data = read_toml(path, "sweep definition")
     registry.search_folder(path.parent)  # user blocks beside the sweep file, as for a run file
     try:
         spec = SweepSpec.model_validate(data)
     except ValidationError as err:
-        raise ConfigError(_format_errors(str(path), err)) from None
+        raise ConfigError(format_validation(str(path), err)) from None
     base = spec.base
     if isinstance(base, str):
-        base = _read_toml(path.parent / base, "base run configuration")
+        base = read_toml(path.parent / base, "base run configuration")
         registry.search_folder((path.parent / spec.base).parent)
     definition = spec.model_dump(mode="json") | {"base": base}
-    sweep = Sweep(definition, expand(spec))
-    for i, point in enumerate(sweep.points):
-        build_point(definition, point, i)
+    sweep = Sweep(definition, Points(spec))
+    checked = _checked_points(sweep, spec)
+    for done, i in enumerate(checked):
+        if progress is not None and done % 256 == 0:
+            progress(done, len(checked))
+        build_point(definition, sweep.points[i], i)
+    if progress is not None:
+        progress(len(checked), len(checked))
     return sweep
+
+
+def _checked_points(sweep: Sweep, spec: SweepSpec) -> Sequence[int]:
+    """The indices of the points :func:`load_sweep` validates before the sweep runs."""
+    n = len(sweep.points)
+    if n <= VALIDATE_ALL:
+        return range(n)
+    # the point of each grid value with the other keys at their first values
+    indices = set(sweep.chunk(0))
+    stride = n // math.prod(len(values) for values in spec.grid.values())  # the samples
+    for values in reversed(spec.grid.values()):
+        indices.update(j * stride for j in range(len(values)))
+        stride *= len(values)
+    return sorted(indices)
 
 
 def _group_key(run: Run) -> tuple:
@@ -272,7 +334,7 @@ def evaluate_chunk(definition: dict[str, Any], index: int, workers: int | None =
     the loop's settings (Te, dt, duration, method, limits, metrics) run as one
     batch.
     """
-    sweep = Sweep(definition, expand(SweepSpec.model_validate(definition)))
+    sweep = Sweep.of(definition)
     indices = list(sweep.chunk(index))
     runs = [build_point(definition, sweep.points[i], i) for i in indices]
     groups: dict[tuple, list[int]] = {}
@@ -312,6 +374,17 @@ def _chunk_file(folder: Path, index: int) -> Path:
     return folder / f"chunk-{index:06d}.parquet"
 
 
+def table_digest(path: Path) -> str | None:
+    """The sweep digest in the metadata of the Parquet file ``path`` (its schema
+    only is read), or None when it is not a sweep table."""
+    try:
+        meta = pq.read_schema(path).metadata or {}
+    except (OSError, pa.ArrowException):
+        return None
+    digest = meta.get(META_DIGEST) if META_DEFINITION in meta else None
+    return None if digest is None else digest.decode()
+
+
 def read_sweep(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     """A sweep's table and its metadata (``definition``, ``version``, ``digest``)."""
     table = pq.read_table(path)
@@ -321,6 +394,26 @@ def read_sweep(path: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     return table.to_pandas(), {"definition": json.loads(meta[META_DEFINITION]),
                                "version": meta[META_VERSION].decode(),
                                "digest": meta[META_DIGEST].decode()}
+
+
+def check_target(out: str | Path) -> Path:
+    """``out`` as the path of a sweep table to write: refused (:class:`ConfigError`)
+    when it is a folder, a file that is not a sweep table, or a path whose folder
+    cannot be written; the files of others are never replaced."""
+    out = Path(out)
+    if out.is_dir():
+        raise ConfigError(f"--out={str(out)!r} is a folder; give the path of the Parquet "
+                          "table to write")
+    if out.exists() and table_digest(out) is None:
+        raise ConfigError(f"--out={str(out)!r} exists and is not a slidingmode sweep table; "
+                          "it is left as it is: give another path")
+    folder = out.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir() or not os.access(folder, os.W_OK | os.X_OK):
+        raise ConfigError(f"--out={str(out)!r}: {str(folder)!r} is not a folder this user "
+                          "can write to")
+    return out
 
 
 def _write_table(df: pd.DataFrame, path: Path, sweep: Sweep) -> None:
@@ -346,8 +439,11 @@ class SweepReport:
 def _prepare_folder(sweep: Sweep, out: Path, restart: bool) -> Path:
     folder = chunk_dir(out)
     stamp = folder / "sweep.json"
+    if folder.exists() and not stamp.exists() and any(folder.iterdir()):
+        raise ConfigError(f"{folder} exists and holds no sweep's chunks (no sweep.json); "
+                          "it is left as it is: move it, or give another --out")
     if restart and folder.exists():
-        shutil.rmtree(folder)
+        _remove_chunks(folder)
     if folder.exists() and stamp.exists():
         held = json.loads(stamp.read_text(encoding="utf-8"))
         if held.get("digest") != sweep.digest:
@@ -359,6 +455,29 @@ def _prepare_folder(sweep: Sweep, out: Path, restart: bool) -> Path:
     write_json(stamp, {"digest": sweep.digest, "version": __version__,
                        "definition": sweep.definition})
     return folder
+
+
+def _remove_chunks(folder: Path) -> None:
+    """Delete a chunk folder's chunks and stamp, and the folder if nothing else is in it."""
+    for part in [*folder.glob("chunk-*.parquet"), folder / "sweep.json"]:
+        part.unlink(missing_ok=True)
+    try:
+        folder.rmdir()
+    except OSError:  # a file that is not ours: it stays, and so does the folder
+        pass
+
+
+def check_scheduler(address: str) -> str:
+    """A Dask scheduler's address as ``scheme://host:port``, or a :class:`ConfigError`
+    naming it (dask would raise a ValueError or TypeError from deep inside)."""
+    match = _ADDRESS.match(address)
+    scheme = (match.group("scheme") or "tcp") if match else None
+    if match is None or scheme not in SCHEMES or not 0 < int(match.group("port")) < 65536:
+        found = (f"scheme {scheme!r} is not one of {', '.join(SCHEMES)}" if match
+                 else "it is not [scheme://]host:port")
+        raise ConfigError(f"--scheduler={address!r}: {found}; give e.g. "
+                          "tcp://127.0.0.1:8786")
+    return f"{scheme}://{match.group('host')}:{match.group('port')}"
 
 
 def _local(sweep: Sweep, pending: Sequence[int], workers: int | None,
@@ -375,8 +494,8 @@ def _cluster(sweep: Sweep, pending: Sequence[int], scheduler: str,
         raise ConfigError("--scheduler needs dask.distributed: pip install "
                           "'slidingmode[cluster]'") from None
     try:
-        client = Client(scheduler, timeout=10)
-    except (OSError, TimeoutError) as exc:
+        client = Client(check_scheduler(scheduler), timeout=10)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise ConfigError(f"--scheduler={scheduler!r}: cannot reach the scheduler ({exc})"
                           ) from None
     with client:
@@ -397,8 +516,9 @@ def run_sweep(sweep: Sweep, out: str | Path, *, scheduler: str | None = None,
     sweep : Sweep
         From :func:`load_sweep`.
     out : path
-        The table to write. Finished chunks are kept in ``<out>.chunks/`` until
-        the table is written, so an interrupted sweep resumes where it stopped.
+        The table to write: a new path, or a sweep table (:func:`check_target`).
+        Finished chunks are kept in ``<out>.chunks/`` until the table is
+        written, so an interrupted sweep resumes where it stopped.
     scheduler : str, optional
         Address of a Dask distributed scheduler to send the chunks to; by
         default they run here, one after the other, each on every core.
@@ -409,14 +529,12 @@ def run_sweep(sweep: Sweep, out: str | Path, *, scheduler: str | None = None,
     progress : callable, optional
         Called as ``progress(points_done, points)`` after each chunk.
     """
-    out = Path(out)
+    out = check_target(out)
+    if scheduler is not None:
+        check_scheduler(scheduler)
     n = len(sweep.points)
     if out.exists() and not restart and not chunk_dir(out).exists():
-        try:
-            _, meta = read_sweep(out)
-        except (ConfigError, OSError, pa.ArrowInvalid):
-            meta = {}
-        if meta.get("digest") == sweep.digest:
+        if table_digest(out) == sweep.digest:
             if progress is not None:
                 progress(n, n)
             return SweepReport(out, n, sweep.n_chunks, 0, sweep.n_chunks)
@@ -436,5 +554,5 @@ def run_sweep(sweep: Sweep, out: str | Path, *, scheduler: str | None = None,
             progress(finished, n)
     parts = [pd.read_parquet(_chunk_file(folder, i)) for i in range(sweep.n_chunks)]
     _write_table(pd.concat(parts, ignore_index=True), out, sweep)
-    shutil.rmtree(folder)
+    _remove_chunks(folder)
     return SweepReport(out, n, sweep.n_chunks, len(pending), len(done))

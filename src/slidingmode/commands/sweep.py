@@ -26,12 +26,18 @@ def register(app: typer.Typer) -> None:
         """Run every point of SWEEP_FILE in chunks; a re-run resumes where it stopped."""
         from rich.progress import Progress
 
-        from slidingmode.sweep import load_sweep, run_sweep
+        from slidingmode.sweep import check_scheduler, check_target, load_sweep, run_sweep
 
-        sweep = load_sweep(sweep_file)
-        target = out or sweep_file.with_suffix(".parquet")
+        # what the command line names is checked before the file's points
+        if scheduler is not None:
+            check_scheduler(scheduler)
+        target = check_target(out or sweep_file.with_suffix(".parquet"))
         start = time.perf_counter()
         with Progress(transient=True, disable=quiet) as bar:
+            checking = bar.add_task(f"validating {sweep_file.name}", total=None)
+            sweep = load_sweep(sweep_file, progress=lambda done, total: bar.update(
+                checking, completed=done, total=total))
+            bar.remove_task(checking)
             task = bar.add_task(f"sweep {sweep_file.name}", total=len(sweep.points))
             report = run_sweep(sweep, target, scheduler=scheduler, restart=restart,
                                progress=lambda done, total: bar.update(task, completed=done))
