@@ -1,0 +1,86 @@
+"""plant_process(): ``slidingmode hil plant`` in a child process, for the bench and the tests.
+
+The child listens on a free loopback port and says which on its first line
+of output; the context manager waits for that line, yields the address and,
+on leaving, waits for the child to end by itself (it ends on the STOP packet
+or its idle timeout) and ends it only if it has not within ``timeout``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import selectors
+import subprocess
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from slidingmode.realtime.udp import parse_address
+
+#: the first line the plant prints: this prefix, then its address
+LISTENING = "listening on "
+
+
+@dataclass
+class PlantProcess:
+    """A running plant server: its address, then (once ended) its output and exit code."""
+
+    address: tuple[str, int]
+    process: subprocess.Popen[str]
+    output: list[str] = field(default_factory=list)
+
+    @property
+    def returncode(self) -> int | None:
+        return self.process.returncode
+
+
+def _first_line(process: subprocess.Popen[str], timeout: float) -> str:
+    """The child's first line of output, or RuntimeError after ``timeout`` seconds."""
+    assert process.stdout is not None
+    with selectors.DefaultSelector() as selector:
+        selector.register(process.stdout, selectors.EVENT_READ)
+        if not selector.select(timeout):
+            raise RuntimeError(f"the plant server printed nothing within {timeout:g} s")
+    return process.stdout.readline()
+
+
+@contextlib.contextmanager
+def plant_process(run_file: str | Path, *, idle_timeout: float = 10.0, spin: float = 0.0,
+                  start_timeout: float = 60.0, timeout: float = 10.0) -> Iterator[PlantProcess]:
+    """``slidingmode hil plant RUN_FILE --listen 127.0.0.1:0`` in a child process.
+
+    Parameters
+    ----------
+    run_file : path
+        The run file the plant runs.
+    idle_timeout, spin : float
+        The child's ``--idle-timeout`` and ``--spin``.
+    start_timeout : float
+        Seconds to wait for it to listen (it compiles the plant first).
+    timeout : float
+        Seconds to wait, on leaving, for it to end by itself before killing it.
+    """
+    command = [sys.executable, "-m", "slidingmode", "hil", "plant", str(run_file),
+               "--listen", "127.0.0.1:0", "--idle-timeout", str(idle_timeout), "--spin", str(spin)]
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               text=True, env=env)
+    plant = PlantProcess(("", 0), process)
+    try:
+        line = _first_line(process, start_timeout)
+        plant.output.append(line)
+        if not line.startswith(LISTENING):
+            rest = process.communicate(timeout=timeout)[0]
+            raise RuntimeError(f"the plant server did not start: {line}{rest}")
+        plant.address = parse_address("plant", line[len(LISTENING):].strip())
+        yield plant
+    finally:
+        if process.returncode is None:
+            try:
+                rest = process.communicate(timeout=timeout)[0]
+            except subprocess.TimeoutExpired:
+                process.kill()
+                rest = process.communicate()[0]
+            plant.output += rest.splitlines(keepends=True)
