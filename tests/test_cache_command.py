@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+from numba.core import config as numba_config
+
 from slidingmode import codegen
 from slidingmode.cli import main
 from slidingmode.numerics import sign
@@ -23,6 +25,10 @@ def twice_sign(x):
 def test_the_command_lists_the_generated_modules_and_clears_them(tmp_path, monkeypatch,
                                                                  capsys) -> None:
     monkeypatch.setenv("SLIDINGMODE_CACHE_DIR", str(tmp_path))
+    # numba's compiled cache beside the module, in __pycache__, whatever the caller's
+    # NUMBA_CACHE_DIR: numba reads it into its config at import and again at each compile
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(numba_config, "CACHE_DIR", "")
     module = codegen.generated_module(f"{codegen.PREFIX}cachetest", str(tmp_path), (sign,),
                                       lambda: SOURCE)
     assert module is not None and module.twice_sign(-3.0) == -2.0  # compiled: cache written

@@ -63,6 +63,8 @@ def test_recursion_equals_the_closed_form_1_43(s0, s1) -> None:
     ctrl = QuasiContinuous(Te=0.01, alpha=7.0, r=2, beta=[1.5])
     expected = closed_form_r2(7.0, 1.5, s0, s1)
     assert ctrl.step(0.0, [s0, s1]) == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    # N_{1,2} = |sigma'| + beta_1 |sigma|^(1/2) of (1.41)
+    assert ctrl.info["N"] == pytest.approx(abs(s1) + 1.5 * abs(s0) ** 0.5, rel=1e-12)
 
 
 @settings(max_examples=300, deadline=None)
@@ -73,6 +75,9 @@ def test_recursion_equals_the_closed_form_1_44(s0, s1, s2) -> None:
     u = ctrl.step(0.0, [s0, s1, s2])
     assert u == pytest.approx(expected, rel=1e-12, abs=1e-12)
     assert abs(u) <= 7.0 and ctrl.info["psi"] == pytest.approx(-u / 7.0)
+    # N_{2,3} = |sigma''| + beta_2 N_{1,3}^(1/2), N_{1,3} = |sigma'| + beta_1 |sigma|^(2/3) (1.41)
+    N1 = abs(s1) + abs(s0) ** (2.0 / 3.0)
+    assert ctrl.info["N"] == pytest.approx(abs(s2) + 2.0 * N1**0.5, rel=1e-12)
 
 
 def test_order_one_is_the_relay_and_the_origin_gives_zero() -> None:

@@ -87,6 +87,22 @@ def test_the_u_m_branch_pulls_the_input_back_inside_its_bound() -> None:
     assert free.state[0] == pytest.approx(3.0 - 0.03, rel=1e-15)
 
 
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_the_input_on_its_bound_takes_the_inner_branch(side: float) -> None:
+    """(1.38): |u| = U_M exactly is the branch |u| <= U_M, u1' = -alpha sign(sigma); one
+    float beyond is the branch u1' = -u."""
+    Te, alpha, U_M = 0.01, 3.0, 3.0
+    # u = -lambda |sigma|^(1/2) sign(sigma) + u1 = -1 * 2 * side + 5 side = 3 side, exactly
+    ctrl = SuperTwisting(Te=Te, lam=1.0, alpha=alpha, U_M=U_M, u1_0=5.0 * side)
+    assert ctrl.step(0.0, [4.0 * side]) == U_M * side
+    assert ctrl.info["limited"] == 0.0
+    assert ctrl.state[0] == 5.0 * side - Te * alpha * side
+    beyond = ctrl.replace(u1_0=np.nextafter(5.0 * side, 10.0 * side))
+    u = beyond.step(0.0, [4.0 * side])
+    assert abs(u) > U_M and beyond.info["limited"] == 1.0
+    assert beyond.state[0] == beyond.u1_0 - Te * u
+
+
 def test_the_form_of_10_35_is_lambda_p_and_alpha_q_over_2() -> None:
     # Table 10.3, travel: p = 0.25, q = 0.05
     table = SuperTwisting(Te=0.01, p=0.25, q=0.05)

@@ -119,6 +119,22 @@ def test_internal_sliding_variable_in_l1():
                                        "sigma_bar": -1.0, "K_m": 100.0})
 
 
+def test_the_layer_boundary_belongs_to_l2():
+    """(8.5): |z1| = mu K_m Te^3 exactly is in L2 (sigma_bar = z2); the next float is in L1.
+
+    Te = 2^-6 makes mu K_m Te^3 exact however it is computed."""
+    Te = 2.0**-6
+    ctrl = ThirdOrderSMC(Te=Te, K_m=100.0, **SHAPE)
+    edge = 55.0 * 100.0 * Te**3
+    for z1, layer in ((edge, 2.0), (-edge, 2.0), (np.nextafter(edge, 1.0), 1.0),
+                      (-np.nextafter(edge, 1.0), 1.0)):
+        ctrl.reset()
+        ctrl.step(0.0, [z1, -0.5])
+        sigma_bar = -0.5 if layer == 2.0 else -0.5 + 2.0 * np.sign(z1) * abs(z1) ** (2 / 3)
+        assert (ctrl.info["layer"], ctrl.info["sigma_bar"]) == pytest.approx(
+            (layer, sigma_bar), rel=1e-15), z1
+
+
 def test_conditions_propositions_8_5_1_and_8_5_2():
     bounds = Bounds(a_M=20.0, b_m=1.0, b_M=3.0, noise_M=1e-3)
     ctrl = AdaptiveThirdOrderSMC(Te=0.01, **TABLE_8_2)

@@ -145,3 +145,49 @@ def test_ackermann_places_the_requested_eigenvalues() -> None:
         gain = p_d @ q
         closed = phi - np.outer(gain, np.eye(N)[0])
         np.testing.assert_allclose(np.sort(np.linalg.eigvals(closed).real), poles, atol=1e-5)
+
+
+@pytest.mark.parametrize("discretization", DISCRETIZATIONS)
+def test_a_dropout_only_propagates_by_the_discretizations_prediction(discretization: str) -> None:
+    """A NaN sample skips the correction: z <- Phi z, Phi the Taylor matrix exp(A Te) for
+    "taylor" and "eigenvalue", and its first-order part I + A Te for "euler"."""
+    Te = 0.1
+    d = Levant(Te=Te, L=1.0, order=2, discretization=discretization)
+    d.reset(0.0)
+    d.state[:3] = [1.0, 2.0, 3.0]
+    d.step(0.0, math.nan)
+    second = 0.5 * Te**2 * 3.0 if discretization != "euler" else 0.0
+    np.testing.assert_allclose(d.step(Te, math.nan)[:3],
+                               [1.0 + Te * 2.0 + second, 2.0 + Te * 3.0, 3.0], rtol=1e-15)
+
+
+def test_the_eigenvalue_discretization_coasts_exactly_through_a_dropout() -> None:
+    """Once exact on a quadratic (n = 2), it stays exact through a 0.1 s dropout and after:
+    exp(A Te) carries (p, p', p'') exactly."""
+    Te = 0.01
+    t = np.arange(600) * Te
+    poly = np.polynomial.Polynomial([0.3, -0.2, 0.5])
+    f = poly(t)
+    f[400:410] = np.nan
+    z = differentiate(f, Te, "levant", order=2, L=1e4, discretization="eigenvalue")
+    exact = np.column_stack([poly.deriv(i)(t) for i in range(3)])
+    np.testing.assert_allclose(z[300:], exact[300:], atol=1e-8)
+
+
+@pytest.mark.parametrize("error", [1.0, 1e-6, 1e-12, 1e-300])
+def test_the_eigenvalue_gain_places_exp_te_mu_r_down_to_a_vanishing_error(error: float) -> None:
+    """Koch et al.: the error of z(k+1) = Phi z(k) + l_d (f - z_0) evolves by Phi - l_d c, whose
+    eigenvalues are exp(Te mu r_j), mu = (L/|e|)^(1/(n+1)), r_j the roots of r^(n+1) +
+    kappa_0 r^n + ... + kappa_n. For a small error exp(Te mu r_j) underflows: dead-beat,
+    every eigenvalue 0. The gain is read from one step from z = 0 with f = e."""
+    Te, L, n = 0.01, 1e4, 2
+    d = Levant(Te=Te, L=L, order=n, discretization="eigenvalue")
+    d.reset(0.0)
+    d.step(0.0, error)
+    scaled_gain = d.step(Te, math.nan)[: n + 1] * Te ** np.arange(n + 1) / error
+    phi = np.array([[1.0 / math.factorial(j - i) if j >= i else 0.0 for j in range(n + 1)]
+                    for i in range(n + 1)])  # exp(A) in units of Te
+    closed = phi - np.outer(scaled_gain, np.eye(n + 1)[0])
+    roots = np.roots(np.concatenate(([1.0], d.nonrecursive_gains)))
+    wanted = np.exp(Te * (L / error) ** (1.0 / (n + 1)) * roots)
+    np.testing.assert_allclose(np.poly(closed), np.poly(wanted).real, atol=1e-12)

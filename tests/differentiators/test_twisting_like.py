@@ -110,3 +110,16 @@ def test_paths_agree_and_input_is_robust() -> None:
     np.testing.assert_array_equal(compiled,
                                   differentiate(F, Te, "twisting-like", path="python", **kw))
     assert np.all(np.isfinite(compiled))
+
+
+def test_a_dropout_coasts_with_the_velocity_held() -> None:
+    """NaN samples apply u = 0: xi_1 += Te xi_2 with xi_2 held, the copy (4.37) coasting."""
+    Te = 1e-3
+    t = np.arange(3100) * Te
+    F, dF, _ = signal(t)
+    F[3000:3020] = np.nan
+    z = differentiate(F, Te, "twisting-like", **FIG_4_2)
+    # z[k] is the estimate before sample k: z[3001:3021] follow the dropped samples
+    xi1, xi2 = z[3000:3021, 0], z[3000:3021, 1]
+    assert np.all(xi2 == xi2[0]) and xi2[0] == pytest.approx(dF[3000], abs=1.0)  # F' = -17
+    np.testing.assert_array_equal(xi1[1:], xi1[:-1] + Te * xi2[:-1])
