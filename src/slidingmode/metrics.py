@@ -3,6 +3,12 @@
 The thesis reports mean(|.|), std(.) and rms(.) over a final window (Tables
 5.1-10.4), convergence times, and the "energy" of each large-gain application
 (5.5). These functions compute them from recorded samples.
+
+:func:`summarize` reads a result block by block (:meth:`SimResult.chunks`),
+so a run streamed to disk is summarized in the memory of one block; the
+accumulators (:class:`SignalStats`, :class:`ConvergenceTracker`) give the
+same bits as the one-array functions when there is one block, as for a result
+held in memory, and agree to rounding otherwise.
 """
 
 from __future__ import annotations
@@ -29,11 +35,87 @@ def window_mask(t: np.ndarray, window: Sequence[float]) -> np.ndarray:
     return mask
 
 
+class SignalStats:
+    """``mean_abs``, ``std``, ``rms``, ``max_abs`` and the total variation of a signal
+    given in consecutive blocks (blocks combined as Chan et al. combine variances).
+
+    With one block the numbers are those numpy computes over the array, bit for bit.
+    """
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.mean = 0.0
+        self.m2 = 0.0
+        self.sum_abs = 0.0
+        self.sum_sq = 0.0
+        self.max_abs = 0.0
+        self.variation = 0.0
+        self.last: float | None = None
+
+    def add(self, x: np.ndarray) -> None:
+        """Take the next block of samples."""
+        x = np.asarray(x, dtype=np.float64)
+        n = x.size
+        if n == 0:
+            return
+        mean = float(np.sum(x)) / n
+        d = x - mean
+        m2 = float(np.sum(d * d))
+        a = np.abs(x)
+        if self.n == 0:
+            self.mean, self.m2 = mean, m2
+            self.max_abs = float(np.max(a))
+        else:
+            total = self.n + n
+            delta = mean - self.mean
+            self.mean += delta * n / total
+            self.m2 += m2 + delta * delta * self.n * n / total
+            self.max_abs = max(self.max_abs, float(np.max(a)))
+            self.variation += abs(float(x[0]) - self.last)  # type: ignore[operator]
+        self.n += n
+        self.sum_abs += float(np.sum(a))
+        self.sum_sq += float(np.sum(x * x))
+        self.variation += float(np.sum(np.abs(np.diff(x))))
+        self.last = float(x[-1])
+
+    def result(self) -> dict[str, float]:
+        """``mean_abs``, ``std``, ``rms`` and ``max_abs`` (as :func:`signal_stats`)."""
+        n = self.n
+        return {"mean_abs": self.sum_abs / n, "std": math.sqrt(self.m2 / n),
+                "rms": math.sqrt(self.sum_sq / n), "max_abs": self.max_abs}
+
+
 def signal_stats(x: np.ndarray) -> dict[str, float]:
     """``mean_abs``, ``std``, ``rms`` and ``max_abs`` of a signal."""
-    x = np.asarray(x, dtype=np.float64)
-    return {"mean_abs": float(np.mean(np.abs(x))), "std": float(np.std(x)),
-            "rms": float(np.sqrt(np.mean(x * x))), "max_abs": float(np.max(np.abs(x)))}
+    stats = SignalStats()
+    stats.add(x)
+    return stats.result()
+
+
+class ConvergenceTracker:
+    """The convergence time of a signal given in consecutive blocks (see
+    :func:`convergence_time`)."""
+
+    def __init__(self, band: float) -> None:
+        self.band = band
+        self.time: float | None = None  # the sample after the last one outside
+        self.pending = False  # the last sample outside ended the previous block
+
+    def add(self, t: np.ndarray, x: np.ndarray) -> None:
+        """Take the next block of sample times and values."""
+        if t.size == 0:
+            return
+        if self.time is None or self.pending:
+            self.time, self.pending = float(t[0]), False
+        outside = np.flatnonzero(np.abs(np.asarray(x)) > self.band)
+        if outside.size:
+            last = outside[-1]
+            self.pending = last + 1 == t.size
+            if not self.pending:
+                self.time = float(t[last + 1])
+
+    def result(self) -> float:
+        return math.inf if self.pending or self.time is None else self.time
 
 
 def convergence_time(t: np.ndarray, x: np.ndarray, band: float) -> float:
@@ -41,16 +123,16 @@ def convergence_time(t: np.ndarray, x: np.ndarray, band: float) -> float:
 
     Returns ``t[0]`` when the signal starts and stays in the band.
     """
-    outside = np.flatnonzero(np.abs(np.asarray(x)) > band)
-    if outside.size == 0:
-        return float(t[0])
-    last = outside[-1]
-    return float(t[last + 1]) if last + 1 < len(t) else math.inf
+    tracker = ConvergenceTracker(band)
+    tracker.add(np.asarray(t), x)
+    return tracker.result()
 
 
 def total_variation(u: np.ndarray) -> float:
     """Chattering measure: sum of |u_{k+1} - u_k| over the samples."""
-    return float(np.sum(np.abs(np.diff(np.asarray(u, dtype=np.float64)))))
+    stats = SignalStats()
+    stats.add(u)
+    return stats.variation
 
 
 def large_gain_energy(t: np.ndarray, u: np.ndarray, large: np.ndarray,
@@ -86,7 +168,8 @@ def summarize(result: SimResult, window: Sequence[float] | None = None,
     Parameters
     ----------
     result : SimResult
-        The run.
+        The run; read block by block (:meth:`SimResult.chunks`), so a run
+        streamed to disk needs the memory of one block.
     window : (t0, t1), optional
         Window of the steady-state statistics; default the last 10 % of the run.
     band : float, optional
@@ -94,22 +177,31 @@ def summarize(result: SimResult, window: Sequence[float] | None = None,
         its largest steady-state value, so the time is when sigma enters and stays
         in its steady chattering band.
     """
-    t = result.t
+    first, last = result.time_span()
     if window is None:  # the last sample at least (0.9 t_end rounds past it in a short run)
-        window = (min(t[0] + 0.9 * (result.t_end - t[0]), t[-1]), t[-1])
-    mask = window_mask(t, window)
-    out: dict[str, Any] = {"window": [float(window[0]), float(window[1])],
-                           "samples": int(mask.sum()), "Te": result.Te, "dt": result.dt,
-                           "t_end": result.t_end, "signals": {}}
-    for group in ("s", "x", "u"):
-        for j, name in enumerate(result.names[group]):
-            out["signals"][f"{group}.{name}"] = signal_stats(getattr(result, group)[mask, j])
-    for name, values in result.info.items():
-        out["signals"][f"info.{name}"] = signal_stats(values[mask])
-    sigma = result.s[:, 0]
-    steady = float(np.max(np.abs(sigma[mask])))
+        window = (min(first + 0.9 * (result.t_end - first), last), last)
+    t0, t1 = float(window[0]), float(window[1])
+    if not t1 >= t0:
+        raise ValueError(f"window={list(window)!r} must have window[1] >= window[0]")
+    names = [f"{g}.{n}" for g in ("s", "x", "u") for n in result.names[g]]
+    names += [f"info.{n}" for n in result.info_names]
+    sigma, u = f"s.{result.names['s'][0]}", f"u.{result.names['u'][0]}"
+    stats = {name: SignalStats() for name in names}
+    samples = 0
+    for chunk in result.chunks(["t", *names]):
+        mask = (chunk["t"] >= t0 - 1e-12) & (chunk["t"] <= t1 + 1e-12)
+        samples += int(mask.sum())
+        for name in names:
+            stats[name].add(chunk[name][mask])
+    if samples == 0:
+        raise ValueError(f"window={list(window)!r} holds no sample (t spans "
+                         f"[{first:g}, {last:g}])")
+    steady = stats[sigma].max_abs
     band = 2.0 * steady if band is None else float(band)
-    out["convergence"] = {"signal": f"s.{result.names['s'][0]}", "band": band,
-                          "time": convergence_time(t, sigma, band)}
-    out["chattering_total_variation_u"] = total_variation(result.u[mask, 0])
-    return out
+    tracker = ConvergenceTracker(band)
+    for chunk in result.chunks(["t", sigma]):
+        tracker.add(chunk["t"], chunk[sigma])
+    return {"window": [t0, t1], "samples": samples, "Te": result.Te, "dt": result.dt,
+            "t_end": result.t_end, "signals": {n: stats[n].result() for n in names},
+            "convergence": {"signal": sigma, "band": band, "time": tracker.result()},
+            "chattering_total_variation_u": stats[u].variation}

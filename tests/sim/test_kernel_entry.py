@@ -74,9 +74,9 @@ def test_the_specialised_entry_equals_the_generic_kernel_bit_for_bit() -> None:
     generic = dataclasses.replace(loop, run=kernel.generic_loop(blocks_of(loop), sizes_of(loop),
                                                                 loop.integrator))
     a, b = run(loop), run(generic)
-    for group in a.rec:
-        assert np.array_equal(a.rec[group], b.rec[group]), group
-    assert np.array_equal(a.st_x, b.st_x)
+    for group in a.recording.rec:
+        assert np.array_equal(a.recording.rec[group], b.recording.rec[group]), group
+    assert np.array_equal(a.recording.st_x, b.recording.st_x)
     assert np.array_equal(a.stats, b.stats) and np.array_equal(a.watch, b.watch)
 
 
@@ -110,7 +110,7 @@ loop = engine.prepare(PerturbedDoubleIntegrator(), Twisting(Te=0.01, K_m=15.0, g
                       Te=0.01, dt=0.001, t_final=1.0, path="python")
 generic = dataclasses.replace(
     loop, run=kernel.generic_loop(blocks_of(loop), sizes_of(loop), loop.integrator))
-print(np.abs(run(generic).st_x).max())
+print(np.abs(run(generic).recording.st_x).max())
 """
 
 
@@ -143,6 +143,6 @@ def test_the_loop_takes_its_arguments_packed_in_named_tuples() -> None:
     # the same packs drive the pure-Python loop, to the same bits
     b = run(dataclasses.replace(loop, compiled=False, run=kernel.python_loop(
         [fn.py_func for fn in blocks_of(loop)], sizes_of(loop), loop.integrator)))
-    for group in a.rec:
-        assert np.array_equal(a.rec[group], b.rec[group]), group
+    for group in a.recording.rec:
+        assert np.array_equal(a.recording.rec[group], b.recording.rec[group]), group
     assert np.array_equal(a.stats, b.stats) and np.array_equal(a.watch, b.watch)

@@ -9,6 +9,7 @@ kernel over the samples in chunks, drawing the noise of each chunk.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -26,6 +27,7 @@ from slidingmode.schemes.base import LinearScheme, Scheme
 from slidingmode.sim import kernel, provenance
 from slidingmode.sim.integrators import INTEGRATORS, Integrator
 from slidingmode.sim.noise import Noise, quantize
+from slidingmode.sim.recording import Recording, StreamRecording, needs_stream
 from slidingmode.sim.result import SimResult
 
 METHODS = INTEGRATORS
@@ -223,33 +225,19 @@ class Workspace:
         If > 0, also record the state every ``record_steps`` integration steps.
     window : Window
         What the streaming statistics watch.
+    recording : Recording, optional
+        Where the recorded rows go; default arrays of the whole run in memory
+        (:class:`~slidingmode.sim.recording.Recording`).
     """
 
     def __init__(self, loop: Loop, est_state: np.ndarray, scheme_state: np.ndarray,
                  ctrl_state: np.ndarray, *, decimate: int = 1, record_steps: int = 0,
-                 window: Window | None = None) -> None:
-        self.decimate = decimate
-        self.record_steps = record_steps
+                 window: Window | None = None, recording: Recording | None = None) -> None:
         self.window = window or Window()
         self.est_state = est_state
         self.scheme_state = scheme_state
         self.ctrl_state = ctrl_state
-        n_rec = (loop.n_samples + decimate - 1) // decimate
-        # one row per sample holds every recorded signal, as views into one array:
-        # a sample's writes then fall on neighbouring memory
-        widths = {"t": 1, **{g: loop.size(g) for g in ("x", "y", "z", "s", "u", "w")},
-                  "r": N_DERIVATIVES, "info": loop.size("info")}
-        # at least two rows: numpy flags a one-row view contiguous, and numba would
-        # compile the loop a second time for that layout (a batch records one row)
-        rows = np.zeros((max(n_rec, 2), sum(widths.values())))
-        self.rec, start = {}, 0
-        for group, width in widths.items():
-            self.rec[group] = rows[:, start:start + width]
-            start += width
-        self.rec["t"] = self.rec["t"][:, 0]
-        self.n_step_rows = loop.n_samples * loop.m_sub // record_steps + 1 if record_steps else 1
-        self.st_t = np.zeros(self.n_step_rows)
-        self.st_x = np.zeros((self.n_step_rows, loop.size("x")))
+        self.recording = recording or Recording(loop, decimate, record_steps)
         self.signal = {g: np.zeros(loop.size(g)) for g in ("y", "z", "s", "u", "w")}
         self.signal["r"] = np.zeros(N_DERIVATIVES)
         self.signal["info"] = np.zeros(max(1, loop.size("info")))
@@ -261,7 +249,8 @@ class Workspace:
     def advance(self, loop: Loop, x: np.ndarray, k: int, k_stop: int,
                 noise: np.ndarray) -> kernel.Status:
         """Run the kernel over samples ``k <= . < k_stop`` (see :mod:`slidingmode.sim.kernel`)."""
-        sig, rec = self.signal, self.rec
+        self.recording.reserve(k, k_stop)
+        sig = self.signal
         return loop.run(
             x, k, k_stop, noise,
             kernel.Settings(loop.Te, loop.dt, loop.m_sub, loop.quant, loop.finite_limits),
@@ -270,9 +259,7 @@ class Workspace:
             kernel.States(self.est_state, self.scheme_state, self.ctrl_state),
             kernel.Signals(sig["y"], sig["z"], sig["r"], sig["s"], sig["u"], sig["w"],
                            sig["info"]),
-            kernel.Records(self.decimate, rec["t"], rec["x"], rec["y"], rec["z"], rec["s"],
-                           rec["u"], rec["w"], rec["r"], rec["info"],
-                           self.record_steps, self.st_t, self.st_x),
+            self.recording.records(),
             kernel.Stats(self.window.first, self.window.stop, self.window.band, self.stats,
                          self.watch),
         )
@@ -280,20 +267,9 @@ class Workspace:
     def result(self, loop: Loop, x: np.ndarray, n_filled: int, t_end: float, diverged: bool,
                seed: int | None, config: Mapping[str, Any] | None) -> SimResult:
         """The :class:`SimResult` of the first ``n_filled`` samples."""
-        rows = (n_filled + self.decimate - 1) // self.decimate
-        rec = self.rec
-        n_st = (min(self.n_step_rows, (n_filled * loop.m_sub) // self.record_steps + 1)
-                if self.record_steps else 0)
-        names = {g: tuple(v) for g, v in loop.names.items() if g != "info"}
-        return SimResult(
-            t=rec["t"][:rows], x=rec["x"][:rows], y=rec["y"][:rows], z=rec["z"][:rows],
-            s=rec["s"][:rows], u=rec["u"][:rows], w=rec["w"][:rows], r=rec["r"][:rows],
-            info={nm: rec["info"][:rows, i] for i, nm in enumerate(loop.names["info"])},
-            names=names, Te=loop.Te, dt=loop.dt, t_end=t_end, x_final=x.copy(), seed=seed,
-            config=dict(config or {}),
-            step_t=self.st_t[:n_st] if self.record_steps else None,
-            step_x=self.st_x[:n_st] if self.record_steps else None,
-            diverged=diverged, path=loop.path)
+        return self.recording.result(
+            n_filled, loop.names, Te=loop.Te, dt=loop.dt, t_end=t_end, x_final=x.copy(),
+            seed=seed, config=dict(config or {}), diverged=diverged, path=loop.path)
 
 
 def drive(loop: Loop, ws: Workspace, x: np.ndarray, seed: int | None,
@@ -345,6 +321,8 @@ def simulate(
     record_steps: int = 0,
     path: str = "auto",
     progress: Progress | None = None,
+    memory_budget: int | float | str | None = None,
+    stream_to: str | os.PathLike[str] | None = None,
 ) -> SimResult:
     """Run the sampled-data loop of ``plant`` under ``controller`` from ``x0``.
 
@@ -378,11 +356,21 @@ def simulate(
         pure-Python loop (same arithmetic, slower).
     progress : callable, optional
         Called as ``progress(done_samples, total_samples)`` after each chunk.
+    memory_budget : int, float or str, optional
+        The most memory the recording may take (bytes, or a size such as ``"2GB"``);
+        default ``$SLIDINGMODE_MEMORY_BUDGET``, else a quarter of the available
+        memory (:func:`slidingmode.sim.recording.memory_budget`). A run whose
+        recording is estimated larger is streamed to a Parquet file in row groups.
+    stream_to : path, optional
+        Stream the recording to this Parquet file, whatever its size (a streamed
+        run no one named goes to the temporary folder, ``$TMPDIR``).
 
     Returns
     -------
     SimResult
-        The recorded trajectory. Its ``config`` is the run in the format of a
+        The recorded trajectory; a :class:`~slidingmode.sim.result.StreamedResult`,
+        backed by its file, when the recording was streamed (the same bits as in
+        memory). Its ``config`` is the run in the format of a
         run file (:func:`slidingmode.sim.provenance.run_record`: every block's
         id and full config, noise, seed, Te, dt, t_final, x0, method, limits)
         and its ``code`` the digests of the source of user blocks, so
@@ -402,12 +390,21 @@ def simulate(
         seed=seed, method=method, decimate=decimate, record_steps=record_steps,
         limits=provenance.finite_limits(plant.state_names, loop.limits))
     code = provenance.code_digests(blocks.values())
+    streamed = stream_to is not None or needs_stream(loop, decimate, record_steps,
+                                                     memory_budget)
     controller.reset()
     loop.scheme.reset()
+    recording = (StreamRecording(loop, decimate, record_steps,
+                                 min(loop.n_samples, CHUNK_SAMPLES), stream_to)
+                 if streamed else Recording(loop, decimate, record_steps))
     ws = Workspace(loop, loop.estimator.state, loop.scheme.state, controller.state,
-                   decimate=decimate, record_steps=record_steps)
-    ws.st_x[0] = x
-    status, k_fail, i_fail, t_fail, value = drive(loop, ws, x, seed, progress)
+                   recording=recording)
+    recording.st_x[0] = x
+    try:
+        status, k_fail, i_fail, t_fail, value = drive(loop, ws, x, seed, progress)
+    except BaseException:
+        recording.abort()  # an interrupted stream leaves no partial file
+        raise
     info = ws.signal["info"]
     controller._info[: info.size] = info[: controller._info.size]
     if status == kernel.DIVERGED:

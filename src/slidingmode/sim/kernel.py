@@ -111,12 +111,16 @@ class Signals(NamedTuple):
 class Records(NamedTuple):
     """The recorded samples and integration steps.
 
-    Sample ``k`` with ``k % every == 0`` is written at row ``k // every`` of the
-    signal arrays; when ``step_every > 0``, the state after global integration
-    step ``g`` is written at row ``g // step_every`` when ``g % step_every == 0``.
+    Sample ``k`` with ``k % every == 0`` is written at row ``k // every - row0``
+    of the signal arrays; when ``step_every > 0``, the state after global
+    integration step ``g`` is written at row ``g // step_every - step_row0``
+    when ``g % step_every == 0``. The offsets are 0 for a recording held whole
+    in memory, the first row of the buffer for one streamed to disk
+    (:mod:`slidingmode.sim.recording`).
     """
 
     every: int
+    row0: int
     t: np.ndarray
     x: np.ndarray
     y: np.ndarray
@@ -127,6 +131,7 @@ class Records(NamedTuple):
     r: np.ndarray
     info: np.ndarray
     step_every: int
+    step_row0: int
     step_t: np.ndarray
     step_x: np.ndarray
 
@@ -202,6 +207,7 @@ def run(x, k_start, k_stop, noise, settings, params, states, signals, records, s
     # the next recorded sample and its row: a counter, not a division per sample
     row = (k_start + rec_every - 1) // rec_every
     next_rec = row * rec_every
+    row -= records.row0
     for k in range(k_start, k_stop):
         t = k * Te
         # sensor
@@ -271,7 +277,7 @@ def run(x, k_start, k_stop, noise, settings, params, states, signals, records, s
             if step_every > 0:
                 g = k * m_sub + j + 1
                 if g % step_every == 0:
-                    st_row = g // step_every
+                    st_row = g // step_every - records.step_row0
                     records.step_t[st_row] = tj + dt
                     for i in range(N_X):
                         records.step_x[st_row, i] = x[i]

@@ -1,8 +1,20 @@
-"""SimResult: what a run records, as arrays, a DataFrame, Parquet or CSV."""
+"""SimResult: what a run records, as arrays, a DataFrame, Parquet or CSV.
+
+A :class:`SimResult` holds its samples in memory; a :class:`StreamedResult`
+(a run whose recording exceeded the memory budget, see
+:mod:`slidingmode.sim.recording`) has them in a Parquet file and reads them on
+demand. Both give :meth:`SimResult.chunks`, the samples in blocks of rows,
+which the metrics and the figures read so that a long run never has to fit
+in memory.
+"""
 
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import weakref
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -10,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from slidingmode._version import __version__
-from slidingmode.atomic import write_json, write_with
+from slidingmode.atomic import atomic_path, write_json, write_with
 from slidingmode.errors import ConfigError
 from slidingmode.sim import provenance
 
@@ -20,6 +32,27 @@ if TYPE_CHECKING:
     from slidingmode.config import Run
 
 GROUPS = ("x", "y", "z", "s", "u", "w", "r")
+FORMATS = ("parquet", "csv")
+
+
+def sample_columns(names: Mapping[str, Sequence[str]], info_names: Sequence[str]) -> list[str]:
+    """The columns of a saved trajectory: ``t``, ``group.name`` for each group of
+    :data:`GROUPS` in order, then ``info.name`` (the order of a recorded row)."""
+    return ["t", *(f"{g}.{n}" for g in GROUPS for n in names[g]),
+            *(f"info.{n}" for n in info_names)]
+
+
+def steps_path(path: str | Path) -> Path:
+    """``trajectory.parquet`` -> ``trajectory.steps.parquet``: a streamed run's steps."""
+    path = Path(path)
+    return path.with_name(f"{path.stem}.steps{path.suffix}")
+
+
+def _format(path: Path, format: str | None) -> str:
+    fmt = (format or path.suffix.lstrip(".") or "parquet").lower()
+    if fmt not in FORMATS:
+        raise ValueError(f"format={fmt!r} must be 'parquet' or 'csv'")
+    return fmt
 
 
 @dataclass
@@ -76,10 +109,9 @@ class SimResult:
         """The (first) sliding variable at the samples."""
         return self.s[:, 0]
 
-    def to_dataframe(self) -> pd.DataFrame:
-        """One row per recorded sample; columns ``t`` and ``group.name``."""
-        import pandas as pd
-
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every recorded signal as a 1-D array, by the name of its column (``t``,
+        ``x.z1``, ..., ``info.K``; see :func:`sample_columns`)."""
         cols: dict[str, np.ndarray] = {"t": self.t}
         for group in GROUPS:
             data = getattr(self, group)
@@ -87,7 +119,34 @@ class SimResult:
                 cols[f"{group}.{name}"] = data[:, j]
         for name, values in self.info.items():
             cols[f"info.{name}"] = values
-        return pd.DataFrame(cols)
+        return cols
+
+    @property
+    def n_rows(self) -> int:
+        """Number of recorded samples."""
+        return int(self.t.size)
+
+    @property
+    def info_names(self) -> tuple[str, ...]:
+        """Names of the controller's internal signals (the keys of ``info``)."""
+        return tuple(self.info)
+
+    def time_span(self) -> tuple[float, float]:
+        """Times of the first and the last recorded sample."""
+        return float(self.t[0]), float(self.t[-1])
+
+    def chunks(self, columns: Sequence[str] | None = None) -> Iterator[dict[str, np.ndarray]]:
+        """The recorded samples in consecutive blocks of rows, each a dict of 1-D arrays
+        by column name (``columns``, default all). In memory this is one block of views;
+        a :class:`StreamedResult` reads its file one row group at a time."""
+        cols = self.columns()
+        yield {c: cols[c] for c in (columns or cols)}
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per recorded sample; columns ``t`` and ``group.name``."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns())
 
     def steps_dataframe(self) -> pd.DataFrame:
         """The state at every recorded integration step (empty if none was recorded)."""
@@ -139,14 +198,176 @@ class SimResult:
         The format follows the suffix (``.parquet`` or ``.csv``) unless given.
         """
         path = Path(path)
-        fmt = (format or path.suffix.lstrip(".") or "parquet").lower()
-        if fmt not in ("parquet", "csv"):
-            raise ValueError(f"format={fmt!r} must be 'parquet' or 'csv'")
+        fmt = _format(path, format)
         df = self.to_dataframe()
         if fmt == "parquet":
             write_with(path, lambda tmp: df.to_parquet(tmp, index=False))
         else:
             write_with(path, lambda tmp: df.to_csv(tmp, index=False))
+        write_json(sidecar_path(path), self.metadata())
+        return path
+
+
+def _remove(*files: Path | None) -> None:
+    for f in files:
+        if f is not None:
+            f.unlink(missing_ok=True)
+
+
+def _copy(src: Path, dst: Path) -> None:
+    with atomic_path(dst) as tmp:
+        shutil.copyfile(src, tmp)
+
+
+class StreamedResult(SimResult):
+    """A :class:`SimResult` whose samples are in a Parquet file, read on demand.
+
+    ``t``, ``x``, ..., ``info``, ``step_t`` and ``step_x`` read their columns
+    from the file at the first access and keep them (each as large as the run
+    is long); :meth:`chunks` reads blocks of rows and keeps nothing, which is
+    how the metrics and the figures of a long run stay within memory. A run
+    records its states at integration steps in :func:`steps_path` of ``file``.
+
+    ``owned`` files (a recording simulate() put in the temporary folder) are
+    removed when the result is garbage-collected, unless :meth:`save` moved
+    them to where you asked.
+    """
+
+    def __init__(self, *, file: Path, steps_file: Path | None, n_rows: int, t_last: float,
+                 names: dict[str, tuple[str, ...]], info_names: tuple[str, ...], owned: bool,
+                 Te: float, dt: float, t_end: float, x_final: np.ndarray, seed: int | None,
+                 config: dict[str, Any], diverged: bool, path: str,
+                 code: dict[str, dict[str, str | None]] | None = None) -> None:
+        self.file = Path(file)
+        self.steps_file = None if steps_file is None else Path(steps_file)
+        self._n_rows = n_rows
+        self._t_last = t_last
+        self.names = names
+        self._info_names = info_names
+        self.Te, self.dt, self.t_end, self.x_final = Te, dt, t_end, x_final
+        self.seed, self.config, self.diverged, self.path = seed, config, diverged, path
+        self.code = code or {}
+        self._loaded: dict[str, Any] = {}
+        self._finalizer = (weakref.finalize(self, _remove, self.file, self.steps_file)
+                           if owned else None)
+
+    def __repr__(self) -> str:
+        return (f"StreamedResult(file={str(self.file)!r}, rows={self._n_rows}, "
+                f"t_end={self.t_end!r}, diverged={self.diverged})")
+
+    @property
+    def owned(self) -> bool:
+        """Whether the files are temporary, removed with this result."""
+        return self._finalizer is not None and self._finalizer.alive
+
+    @property
+    def n_rows(self) -> int:
+        return self._n_rows
+
+    @property
+    def info_names(self) -> tuple[str, ...]:
+        return self._info_names
+
+    def time_span(self) -> tuple[float, float]:
+        return 0.0, self._t_last
+
+    def _read(self, file: Path, columns: list[str]) -> np.ndarray:
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(file, columns=columns)
+        return np.column_stack([table.column(c).to_numpy() for c in columns]) if columns \
+            else np.zeros((self._n_rows, 0))
+
+    def _group(self, group: str) -> Any:
+        if group not in self._loaded:
+            if group == "t":
+                self._loaded[group] = self._read(self.file, ["t"])[:, 0]
+            elif group == "info":
+                data = self._read(self.file, [f"info.{n}" for n in self.info_names])
+                self._loaded[group] = {n: data[:, i] for i, n in enumerate(self.info_names)}
+            elif group in ("step_t", "step_x"):
+                if self.steps_file is None:
+                    return None
+                data = self._read(self.steps_file, ["t", *(f"x.{n}" for n in self.names["x"])])
+                self._loaded["step_t"], self._loaded["step_x"] = data[:, 0], data[:, 1:]
+            else:
+                self._loaded[group] = self._read(
+                    self.file, [f"{group}.{n}" for n in self.names[group]])
+        return self._loaded[group]
+
+    t = property(lambda self: self._group("t"), doc="Sample times (read from the file).")
+    x = property(lambda self: self._group("x"), doc="Plant states (read from the file).")
+    y = property(lambda self: self._group("y"), doc="Measurements (read from the file).")
+    z = property(lambda self: self._group("z"), doc="Estimates (read from the file).")
+    s = property(lambda self: self._group("s"), doc="Sliding variables (read from the file).")
+    u = property(lambda self: self._group("u"), doc="Controls (read from the file).")
+    w = property(lambda self: self._group("w"), doc="Plant inputs (read from the file).")
+    r = property(lambda self: self._group("r"), doc="Reference (read from the file).")
+    info = property(lambda self: self._group("info"), doc="Controller signals (from the file).")
+    step_t = property(lambda self: self._group("step_t"), doc="Step times, if recorded.")
+    step_x = property(lambda self: self._group("step_x"), doc="Step states, if recorded.")
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every column, read whole from the file."""
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(self.file)
+        return {name: table.column(name).to_numpy() for name in table.column_names}
+
+    def chunks(self, columns: Sequence[str] | None = None) -> Iterator[dict[str, np.ndarray]]:
+        """The file's row groups in order (a few MB each, as the recording wrote them)."""
+        import pyarrow.parquet as pq
+
+        # one row group at a time: iter_batches keeps what it has read (pyarrow 21)
+        with pq.ParquetFile(self.file) as pf:
+            for i in range(pf.metadata.num_row_groups):
+                table = pf.read_row_group(i, columns=columns, use_threads=False)
+                yield {name: table.column(name).to_numpy() for name in table.column_names}
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The whole file as a DataFrame (as large as the run is long)."""
+        import pandas as pd
+
+        return pd.read_parquet(self.file)
+
+    def _place(self, src: Path, dst: Path) -> None:
+        """Put ``src`` at ``dst``: moved when it is ours (renamed on one filesystem),
+        copied otherwise."""
+        if dst.exists() and os.path.samefile(src, dst):
+            return
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        if not self.owned:
+            _copy(src, dst)
+            return
+        try:
+            os.replace(src, dst)
+        except OSError:  # another filesystem: copy, then drop ours
+            _copy(src, dst)
+            src.unlink()
+
+    def save(self, path: str | Path, format: str | None = None) -> Path:
+        """Write the samples to ``path`` (Parquet or CSV) and ``<path>.json`` beside it.
+
+        A Parquet target gets the file itself: moved there when the result owns it
+        (the result is then backed by ``path``, and keeps it), else copied; the
+        steps, if recorded, go to :func:`steps_path` of ``path``. A CSV is written
+        block by block. Memory stays that of one block either way.
+        """
+        path = Path(path)
+        if _format(path, format) == "parquet":
+            self._place(self.file, path)
+            if self.steps_file is not None:
+                self._place(self.steps_file, steps_path(path))
+                self.steps_file = steps_path(path)
+            self.file = path
+            if self._finalizer is not None:
+                self._finalizer.detach()
+        else:
+            import pandas as pd
+
+            with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+                for i, chunk in enumerate(self.chunks()):
+                    pd.DataFrame(chunk).to_csv(fh, header=i == 0, index=False)
         write_json(sidecar_path(path), self.metadata())
         return path
 
