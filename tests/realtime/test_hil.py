@@ -25,31 +25,15 @@ import pytest
 
 from slidingmode.cli import main
 from slidingmode.config import build, load_config
+from slidingmode.realtime import bench
 from slidingmode.realtime.packet import Kind, encode
 from slidingmode.realtime.plant_process import plant_process
 from slidingmode.realtime.plant_server import PlantServer
 from slidingmode.realtime.udp import UdpIO
 
-# Table 5.1's TWLC on (5.1), from the origin: the steady chattering from the start
-RUN = """
-Te = {Te}
-dt = 0.001
-t_final = 80.0
-x0 = [0.0, 0.0]
-seed = 4
-
-[plant]
-id = "perturbed-double-integrator"
-A = 5.0
-omega = 0.6283185307179586
-
-[controller]
-id = "twisting-like"
-K_m = 15.0
-gamma = 5.0
-a_M = 5.0
-b_m = 1.0
-
+#: Table 5.1's TWLC on (5.1) (the bench's run file), from the origin: the steady
+#: chattering from the start, with sensor noise
+EXTRA = """
 [noise]
 kind = "uniform"
 amplitude = 1e-4
@@ -59,17 +43,21 @@ window = [0.5, 2.5]
 """
 
 
+def hil_run_file(Te: float) -> str:
+    return bench.run_file(Te, 80.0).replace("x0 = [10.0, 10.0]", "x0 = [0.0, 0.0]") + EXTRA
+
+
 @pytest.fixture
 def run_file(tmp_path):
     path = tmp_path / "twlc.toml"
-    path.write_text(RUN.format(Te=0.01))
+    path.write_text(hil_run_file(0.01))
     return path
 
 
 def test_the_controller_against_the_plant_process_writes_simulates_outputs(
         run_file, tmp_path, capsys) -> None:
     other = tmp_path / "other.toml"
-    other.write_text(RUN.format(Te=0.02))
+    other.write_text(hil_run_file(0.02))
     out = tmp_path / "out"
     with plant_process(run_file, idle_timeout=30.0) as plant:
         where = f"udp://127.0.0.1:{plant.address[1]}"

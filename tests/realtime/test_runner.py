@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 import time
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 
 from slidingmode.errors import ParameterError
 from slidingmode.realtime import Timing, run, wait_until
+from slidingmode.realtime.scheduling import PR_GET_TIMERSLACK, real_time_thread
 
 
 class FakeClock:
@@ -134,3 +136,30 @@ def test_the_timing_figure_draws(tmp_path) -> None:
                  sleep=clock.sleep)
     path = save_figure(timing.figure("test"), tmp_path / "timing.png")
     assert path.stat().st_size > 10_000
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="prctl is Linux's")
+def test_the_timer_slack_is_fine_during_a_run_and_restored_after() -> None:
+    import ctypes
+
+    prctl = ctypes.CDLL(None).prctl
+    before = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0)
+    with real_time_thread():
+        assert prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0) == 1
+    assert prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0) == before
+
+
+def test_a_priority_runs_under_sched_fifo_or_says_what_it_needs() -> None:
+    import os
+
+    policy = os.sched_getscheduler(0)
+    try:
+        with real_time_thread(5):
+            assert os.sched_getscheduler(0) == os.SCHED_FIFO
+            assert os.sched_getparam(0).sched_priority == 5
+    except ParameterError as err:  # an unprivileged process
+        assert "may not use SCHED_FIFO; it needs root, CAP_SYS_NICE" in str(err)
+    assert os.sched_getscheduler(0) == policy
+    with pytest.raises(ParameterError, match=r"priority=0 must be >= 1"):
+        with real_time_thread(0):
+            pass

@@ -99,7 +99,8 @@ def check_plant(ready: dict[str, float], run: Run, address: str) -> None:
 
 
 def control(run: Run, address: tuple[str, int], duration: float, *, spin: float = 0.0,
-            timeout: float = 1.0, connect_timeout: float = 10.0) -> HilRun:
+            priority: int | None = None, timeout: float = 1.0,
+            connect_timeout: float = 10.0) -> HilRun:
     """Run ``run``'s digital controller against the plant server at ``address``.
 
     Parameters
@@ -110,7 +111,7 @@ def control(run: Run, address: tuple[str, int], duration: float, *, spin: float 
         The plant server's address.
     duration : float
         Seconds of samples.
-    spin : float
+    spin, priority : float, int or None
         See :func:`slidingmode.realtime.run`.
     timeout, connect_timeout : float
         Seconds to wait for a measurement, and for the server to answer at all.
@@ -127,7 +128,7 @@ def control(run: Run, address: tuple[str, int], duration: float, *, spin: float 
         recorder = Recorder(dc, io, n, run.plant.n_states)
         origin = time.monotonic() + LEAD
         io.start(origin)
-        timing = run_realtime(dc, io, n * cfg.Te, start=origin, spin=spin,
+        timing = run_realtime(dc, io, n * cfg.Te, start=origin, spin=spin, priority=priority,
                               on_sample=recorder)
         io.read()  # the answer to the last command: the state at the end
         x_final = io.state.copy() if io.state.size == run.plant.n_states else np.full(

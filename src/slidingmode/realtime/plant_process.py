@@ -48,22 +48,24 @@ def _first_line(process: subprocess.Popen[str], timeout: float) -> str:
 
 @contextlib.contextmanager
 def plant_process(run_file: str | Path, *, idle_timeout: float = 10.0, spin: float = 0.0,
-                  start_timeout: float = 60.0, timeout: float = 10.0) -> Iterator[PlantProcess]:
+                  priority: int | None = None, start_timeout: float = 60.0,
+                  timeout: float = 10.0) -> Iterator[PlantProcess]:
     """``slidingmode hil plant RUN_FILE --listen 127.0.0.1:0`` in a child process.
 
     Parameters
     ----------
     run_file : path
         The run file the plant runs.
-    idle_timeout, spin : float
-        The child's ``--idle-timeout`` and ``--spin``.
+    idle_timeout, spin, priority : float, float, int or None
+        The child's ``--idle-timeout``, ``--spin`` and ``--priority``.
     start_timeout : float
         Seconds to wait for it to listen (it compiles the plant first).
     timeout : float
         Seconds to wait, on leaving, for it to end by itself before killing it.
     """
     command = [sys.executable, "-m", "slidingmode", "hil", "plant", str(run_file),
-               "--listen", "127.0.0.1:0", "--idle-timeout", str(idle_timeout), "--spin", str(spin)]
+               "--listen", "127.0.0.1:0", "--idle-timeout", str(idle_timeout), "--spin", str(spin),
+               *([] if priority is None else ["--priority", str(priority)])]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                text=True, env=env)

@@ -31,6 +31,7 @@ from slidingmode.config import Run
 from slidingmode.errors import ParameterError
 from slidingmode.realtime.packet import FIELDS, Kind, Packet, PacketError, decode, encode
 from slidingmode.realtime.runner import wait_until
+from slidingmode.realtime.scheduling import real_time_thread
 from slidingmode.realtime.timing import spread
 from slidingmode.realtime.udp import BUFFER
 from slidingmode.sim.engine import substeps
@@ -64,16 +65,19 @@ class PlantServer:
     spin : float
         Seconds before each answer's time from which to poll the clock
         (:func:`slidingmode.realtime.runner.wait_until`).
+    priority : int, optional
+        SCHED_FIFO priority while serving
+        (:func:`slidingmode.realtime.scheduling.real_time_thread`).
     """
 
     def __init__(self, run: Run, address: tuple[str, int], *, idle_timeout: float = 10.0,
-                 spin: float = 0.0) -> None:
+                 spin: float = 0.0, priority: int | None = None) -> None:
         cfg = run.config
         require_loopback("address", address[0])
         self.Te, self.dt = cfg.Te, cfg.dt
         self.m = substeps(cfg.Te, cfg.dt)
         self.x0 = np.array(cfg.x0, dtype=np.float64)
-        self.idle_timeout, self.spin = idle_timeout, spin
+        self.idle_timeout, self.spin, self.priority = idle_timeout, spin, priority
         self.plant = PlantStepper(run.plant, cfg.dt, method=cfg.method, noise=run.noise,
                                   seed=cfg.seed)
         self.n_w = run.plant.n_inputs
@@ -145,31 +149,38 @@ class PlantServer:
                 "arrival_p50_us": arrivals["p50"], "arrival_p99_us": arrivals["p99"],
                 "arrival_max_us": arrivals["max"]}
 
+    def _handle(self, packet: Packet, peer: tuple[str, int]) -> bool:
+        """Answer one packet; True for STOP."""
+        if packet.kind == Kind.HELLO:
+            ready = (self.Te, self.dt, self.plant.plant.n_outputs, self.x0.size, self.n_w)
+            self.sock.sendto(encode(Kind.READY, 0, 0.0, time.monotonic(), ready), peer)
+        elif packet.kind == Kind.START:
+            self._start(packet, peer)
+        elif packet.kind == Kind.COMMAND:
+            self._command(packet, peer)
+        elif packet.kind == Kind.STOP:
+            report = self.report()
+            self.sock.sendto(encode(Kind.STOPPED, self.next_seq, 0.0, time.monotonic(),
+                                    [report[n] for n in FIELDS[Kind.STOPPED]]), peer)
+            return True
+        return False
+
     def serve(self) -> str:
         """Answer packets until STOP (returns ``"stop"``) or ``idle_timeout`` seconds
         without one (returns ``"idle"``)."""
         self.sock.settimeout(self.idle_timeout)
-        while True:
-            try:
-                datagram, peer = self.sock.recvfrom(BUFFER)
-            except TimeoutError:
-                return "idle"
-            try:
-                packet = decode(datagram)
-            except PacketError:
-                continue  # not ours
-            if packet.kind == Kind.HELLO:
-                self.sock.sendto(encode(Kind.READY, 0, 0.0, time.monotonic(), (
-                    self.Te, self.dt, self.plant.plant.n_outputs, self.x0.size, self.n_w)), peer)
-            elif packet.kind == Kind.START:
-                self._start(packet, peer)
-            elif packet.kind == Kind.COMMAND:
-                self._command(packet, peer)
-            elif packet.kind == Kind.STOP:
-                report = self.report()
-                self.sock.sendto(encode(Kind.STOPPED, self.next_seq, 0.0, time.monotonic(),
-                                        [report[n] for n in FIELDS[Kind.STOPPED]]), peer)
-                return "stop"
+        with real_time_thread(self.priority):
+            while True:
+                try:
+                    datagram, peer = self.sock.recvfrom(BUFFER)
+                except TimeoutError:
+                    return "idle"
+                try:
+                    packet = decode(datagram)
+                except PacketError:
+                    continue  # not ours
+                if self._handle(packet, peer):
+                    return "stop"
 
     def close(self) -> None:
         self.sock.close()

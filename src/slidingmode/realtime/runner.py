@@ -24,6 +24,7 @@ import numpy as np
 
 from slidingmode import validation
 from slidingmode.errors import ParameterError
+from slidingmode.realtime.scheduling import real_time_thread
 from slidingmode.realtime.timing import Timing
 
 Clock = Callable[[], float]
@@ -74,7 +75,8 @@ def sample_count(duration: float, Te: float) -> int:
 
 
 def run(controller: SampledController, io: IO, duration: float, *, start: float | None = None,
-        spin: float = 0.0, on_sample: Callable[[int, Any, Any], None] | None = None,
+        spin: float = 0.0, priority: int | None = None,
+        on_sample: Callable[[int, Any, Any], None] | None = None,
         clock: Clock = time.monotonic, sleep: Sleep = time.sleep) -> Timing:
     """Run ``controller`` against ``io`` for ``duration`` seconds of samples, in real time.
 
@@ -91,6 +93,10 @@ def run(controller: SampledController, io: IO, duration: float, *, start: float 
     spin : float
         Seconds before each deadline from which to poll the clock instead of
         sleeping (:func:`wait_until`); 0 sleeps all the way.
+    priority : int, optional
+        Run under Linux's SCHED_FIFO at this priority (1-99) for the run
+        (:func:`~slidingmode.realtime.scheduling.real_time_thread`); by
+        default the thread keeps its scheduling.
     on_sample : callable, optional
         ``on_sample(k, y, w)`` after each write, outside the measured latency
         (recording, say); its time counts towards the next deadline.
@@ -105,8 +111,9 @@ def run(controller: SampledController, io: IO, duration: float, *, start: float 
 
     Notes
     -----
-    The garbage collector is off during the run: a collection pauses the
-    loop for milliseconds at unpredictable samples.
+    The garbage collector is off during the run (a collection pauses the
+    loop for milliseconds at unpredictable samples) and, on Linux, the
+    thread's timer slack is 1 ns (:func:`~slidingmode.realtime.scheduling.real_time_thread`).
     """
     Te = validation.positive("controller.Te", controller.Te)
     n = sample_count(duration, Te)
@@ -117,18 +124,19 @@ def run(controller: SampledController, io: IO, duration: float, *, start: float 
     collecting = gc.isenabled()
     gc.disable()
     try:
-        for k in range(n):
-            deadline = origin + k * Te
-            wait_until(deadline, spin, clock, sleep)
-            marks[0, k] = clock()
-            y = io.read()
-            marks[1, k] = clock()
-            w = controller.step(k * Te, y)
-            marks[2, k] = clock()
-            io.write(w)
-            marks[3, k] = clock()
-            if on_sample is not None:
-                on_sample(k, y, w)
+        with real_time_thread(priority):
+            for k in range(n):
+                deadline = origin + k * Te
+                wait_until(deadline, spin, clock, sleep)
+                marks[0, k] = clock()
+                y = io.read()
+                marks[1, k] = clock()
+                w = controller.step(k * Te, y)
+                marks[2, k] = clock()
+                io.write(w)
+                marks[3, k] = clock()
+                if on_sample is not None:
+                    on_sample(k, y, w)
     finally:
         if collecting:
             gc.enable()
