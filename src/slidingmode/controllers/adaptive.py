@@ -109,6 +109,10 @@ class AdaptiveSecondOrderOutputFeedback(Controller):
     def initial_state(self) -> tuple[float, ...]:
         return (0.0,) * SG_STATE + (self.K_m0,)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """gamma K_m, with K_m rising by at most Gamma Te per sample from K_m0."""
+        return self.gamma * (self.K_m0 + samples * self.Gamma * self.Te)
+
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 7.1: ``beta > 1`` and ``beta`` not an integer (no bound is needed)."""
         return [tuning.condition("beta", "beta > 1", self.beta, ">", 1.0, "Theorem 7.1"),
@@ -212,6 +216,10 @@ class AdaptiveTwistingLike(Controller):
 
     def initial_state(self) -> tuple[float, ...]:
         return (0.0,) * SG_STATE + (self.K_m0,)
+
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """gamma K_max: the adapted gain never exceeds K_max (7.25), nor does K_m0."""
+        return self.gamma * self.K_max
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 7.2 (``epsilon >= 1``, ``K_max > a_M/b_m``), Theorem 4.1 (``gamma > 2 +

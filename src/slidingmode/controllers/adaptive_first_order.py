@@ -121,6 +121,11 @@ class AdaptiveFirstOrderSMC(Controller):
     def initial_state(self) -> tuple[float, ...]:
         return (self.K0,)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """|u| = K, which starts at K0 (or mu) and moves by at most Te max(Gamma |sigma|, mu)
+        per sample."""
+        return max(self.K0, self.mu) + samples * self.Te * max(self.Gamma * s_max, self.mu)
+
     @property
     def K(self) -> float:
         """The gain that the next ``step`` applies."""

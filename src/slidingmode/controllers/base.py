@@ -16,6 +16,7 @@ signals named by ``info_names`` into ``info`` and the control into ``u``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
 from typing import Any, ClassVar
@@ -110,6 +111,12 @@ class Controller(Block, abstract=True):
     def info(self) -> Mapping[str, float]:
         """The internal signals after the last ``step``, by name."""
         return {name: float(v) for name, v in zip(self.info_names, self._info, strict=False)}
+
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """A bound on ``|u|`` (every channel) over the first ``samples`` samples after
+        :meth:`reset` when every input has ``|s_i| <= s_max``, from the law and the
+        parameters; inf when the law declares none. ``slidingmode fuzz`` checks it."""
+        return math.inf
 
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Every sufficient condition of this controller's theorem under ``bounds``."""

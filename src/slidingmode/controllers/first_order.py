@@ -99,6 +99,10 @@ class FirstOrderSMC(Controller):
     def pack(self) -> tuple[float, ...]:
         return (self.K, SWITCHING_FUNCTIONS.index(self.function), self.delta)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """K: every switching function lies in [-1, 1]."""
+        return self.K
+
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """(1.20) and, for the smooth functions, the sampled-layer condition."""
         a_M, b_m = bounds.require("a_M", "b_m")

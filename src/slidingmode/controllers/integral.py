@@ -107,6 +107,10 @@ class IntegralTwistingLike(Controller):
     def initial_state(self) -> tuple[float, ...]:
         return (0.0,) * (SG_STATE + 1)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """``alpha |sigma| + |v| + Te |v'|/2`` with ``|v'| <= gamma K_m`` and v starting at 0."""
+        return self.alpha * s_max + (samples + 1) * self.Te * self.gamma * self.K_m
+
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 10.1 (``K_m > dphi_M``, ``gamma > 2``) and the ordering (10.20) it claims.
 

@@ -158,6 +158,10 @@ class MultiLoop(Controller, abstract=True):
             c.reset()
         return np.concatenate([c.state for c in self.loops.values()])
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """The largest of the loops' bounds: each writes its own channel."""
+        return max(c.control_bound(samples, s_max) for c in self.loops.values())
+
     @property
     def config(self) -> Mapping[str, Any]:
         """``Te`` and each loop as ``{"id": ..., **config}``; ``MultiLoop(**config)`` rebuilds

@@ -117,6 +117,10 @@ class QuasiContinuous(Controller):
     def pack(self) -> tuple[float, ...]:
         return (self.alpha, self.r, *self.beta)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """alpha: ``|psi_{r-1}| <= 1`` since ``|phi_i| <= N_i``."""
+        return self.alpha
+
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """alpha > a_M/b_m: the bounded input |u| <= alpha can dominate |a|/b (necessary)."""
         a_M, b_m = bounds.require("a_M", "b_m")

@@ -138,6 +138,20 @@ class SuperTwisting(Controller):
     def initial_state(self) -> tuple[float, ...]:
         return (self.u1_0,)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """``lambda |sigma|^(1/2) + |u1|``: u1 moves by alpha Te per sample, and with U_M by
+        at most Te |u| in the other branch, so ``|u1| + c`` grows at most by (1 + Te) per
+        sample with ``c = lambda s_max^(1/2) + alpha``."""
+        root = self.lam * math.sqrt(s_max)
+        if self.U_M is None:
+            return root + abs(self.u1_0) + samples * self.Te * self.alpha
+        try:
+            growth = (1.0 + self.Te) ** samples
+        except OverflowError:
+            return math.inf
+        c = root + self.alpha
+        return root + growth * (abs(self.u1_0) + c) - c
+
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """alpha > C/b_m (1.38), Levant's lambda bound and, with U_M, |a/b| < U_M (1.37)."""
         C, b_m, b_M = bounds.require("C", "b_m", "b_M")

@@ -241,6 +241,10 @@ class SwitchingGainController(Controller, abstract=True):
     def initial_state(self) -> tuple[float, ...]:
         return (0.0,) * SG_STATE
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """gamma K_m, the large gain (3.2); the standard form's K1 + K2 is the same."""
+        return self.gamma * self.K_m
+
     def extremes(self, bounds: Bounds) -> tuple[float, float, float, float]:
         """(3.6) under ``bounds``: ``(K_m^max, K_m^min, K_M^max, K_M^min)``."""
         a_M, b_m, b_M = bounds.require("a_M", "b_m", "b_M")

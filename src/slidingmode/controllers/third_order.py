@@ -102,6 +102,10 @@ class ThirdOrderBase(Controller, abstract=True):
     def initial_state(self) -> tuple[float, ...]:
         return (0.0,) * SG_STATE + (self.K_m0, 2.0)
 
+    def control_bound(self, samples: int, s_max: float) -> float:
+        """gamma K_m of 2SMOFC, with K_m moving by Lambda Te per sample above K_mm (8.38)."""
+        return self.gamma * (max(self.K_m0, self.K_mm) + samples * self.Lambda * self.Te)
+
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """Theorem 8.1 (``gamma > 3``), Proposition 8.5.1 and, with a noise bound, 8.5.2."""
         _, b_m, b_M = bounds.require("a_M", "b_m", "b_M")
