@@ -49,6 +49,7 @@ class CSources:
 
     def write(self, folder: Path) -> tuple[Path, Path]:
         """Write both files into ``folder`` (created if needed); returns their paths."""
+        folder.mkdir(parents=True, exist_ok=True)
         h, c = folder / self.header_file, folder / self.source_file
         write_text(h, self.header)
         write_text(c, self.source)

@@ -27,6 +27,11 @@ class Type:
         return self.kind
 
     @property
+    def named(self) -> str:
+        """The type with its article, for messages: ``an array``, ``a float``."""
+        return f"{'an' if str(self)[0] in 'aeiou' else 'a'} {self}"
+
+    @property
     def scalar(self) -> bool:
         return self.kind in ("float", "int", "bool")
 

@@ -226,7 +226,8 @@ class FunctionTranslator:
                                       "any assignment gives it a type")
         for name, t in self.params.items():
             if self.var_types[name] != t:
-                self.refuse(self.fdef, f"parameter {name} ({t}) assigned a {self.var_types[name]}")
+                self.refuse(self.fdef, f"parameter {name} ({t}) assigned "
+                                   f"{self.var_types[name].named}")
         returns = VOID if self.returns == UNKNOWN else self.returns
         if returns != VOID and (self.bare_return is not None or not _ends(body)):
             self.refuse(self.bare_return or self.fdef,
@@ -246,7 +247,7 @@ class FunctionTranslator:
         old = self.var_types.get(name, UNKNOWN)
         new = ir.unify(old, t)
         if new is None:
-            self.refuse(node, f"the variable {name} assigned both a {old} and a {t}")
+            self.refuse(node, f"the variable {name} assigned both {old.named} and {t.named}")
         if new != old:
             self.var_types[name] = new
             self.changed = True
@@ -342,7 +343,7 @@ class FunctionTranslator:
         if rhs.type == UNKNOWN:
             return []
         if rhs.type.kind != "tuple" or len(rhs.type.items) != len(target.elts):
-            self.refuse(target, f"unpacking a {rhs.type} into {len(target.elts)} names")
+            self.refuse(target, f"unpacking {rhs.type.named} into {len(target.elts)} names")
         targets: list[ir.Var | ir.Load | None] = []
         for tgt, t in zip(target.elts, rhs.type.items, strict=True):
             if isinstance(tgt, ast.Name):
@@ -365,7 +366,7 @@ class FunctionTranslator:
             self.refuse(target, f"the assignment target {construct_name(target)}")
         array = self.expr(target.value)
         if array.type not in (ARRAY, UNKNOWN):
-            self.refuse(target, f"an assignment into a {array.type}")
+            self.refuse(target, f"an assignment into {array.type.named}")
         if isinstance(target.slice, ast.Slice):
             self.refuse(target, "an assignment to a slice", "assign the elements in a loop")
         return ir.Load(FLOAT, array, self.index(target.slice))
@@ -390,7 +391,7 @@ class FunctionTranslator:
     def condition(self, test: ast.expr) -> ir.Expr:
         cond = self.expr(test, top=True)
         if not (cond.type.scalar or cond.type == UNKNOWN):
-            self.refuse(test, f"the truth of a {cond.type}")
+            self.refuse(test, f"the truth of {cond.type.named}")
         return self.cast(cond, BOOL)
 
     def for_range(self, node: ast.For, line: int) -> ir.Stmt:
@@ -433,7 +434,8 @@ class FunctionTranslator:
         if value.type != UNKNOWN:
             new = ir.unify(self.returns, value.type)
             if new is None:
-                self.refuse(node, f"returning both a {self.returns} and a {value.type}")
+                self.refuse(node, f"returning both {self.returns.named} and "
+                                  f"{value.type.named}")
             if new != self.returns:
                 self.returns = new
                 self.changed = True
@@ -529,7 +531,7 @@ class FunctionTranslator:
             i = int(index.value) % len(value.type.items)
             return ir.TupleItem(value.type.items[i], value, i)
         if value.type not in (ARRAY, UNKNOWN):
-            self.refuse(node, f"indexing a {value.type}")
+            self.refuse(node, f"indexing {value.type.named}")
         if isinstance(node.slice, ast.Slice):
             if node.slice.step is not None:
                 self.refuse(node, "a slice with a step")
@@ -562,7 +564,8 @@ class FunctionTranslator:
         if UNKNOWN in (left.type, right.type):
             return ir.Const(UNKNOWN, 0)
         if not (left.type.scalar and right.type.scalar):
-            self.refuse(node, f"`{ast.unparse(node)}` on a {left.type} and a {right.type}",
+            self.refuse(node, f"`{ast.unparse(node)}` on {left.type.named} and "
+                              f"{right.type.named}",
                         "arithmetic is on numbers; index arrays element by element")
         if op == "/":
             return ir.Binary(FLOAT, op, self.cast(left, FLOAT), self.cast(right, FLOAT))
@@ -582,7 +585,7 @@ class FunctionTranslator:
         if operand.type == UNKNOWN:
             return operand
         if not operand.type.scalar:
-            self.refuse(node, f"`{ast.unparse(node)}` on a {operand.type}")
+            self.refuse(node, f"`{ast.unparse(node)}` on {operand.type.named}")
         if isinstance(node.op, ast.Not):
             return ir.Unary(BOOL, "not", operand)
         if isinstance(node.op, ast.Invert):
@@ -621,7 +624,7 @@ class FunctionTranslator:
                 pair: ir.Expr = ir.Const(UNKNOWN, 0)
             else:
                 if not (a.type.scalar and b.type.scalar):
-                    self.refuse(node, f"comparing a {a.type} and a {b.type}")
+                    self.refuse(node, f"comparing {a.type.named} and {b.type.named}")
                 t = ir.unify(a.type, b.type)
                 assert t is not None
                 pair = ir.Compare(BOOL, symbol, self.cast(a, t), self.cast(b, t))
@@ -634,8 +637,8 @@ class FunctionTranslator:
         then, orelse = self.expr(node.body), self.expr(node.orelse)
         t = ir.unify(then.type, orelse.type)
         if t is None:
-            self.refuse(node, f"`{ast.unparse(node)}` choosing between a {then.type} and a "
-                              f"{orelse.type}")
+            self.refuse(node, f"`{ast.unparse(node)}` choosing between {then.type.named} and "
+                              f"{orelse.type.named}")
         return ir.Select(t, cond, self.cast(then, t), self.cast(orelse, t))
 
     # ------------------------------------------------------------ calls
@@ -682,7 +685,7 @@ class FunctionTranslator:
                 self.refuse(node, f"{ast.unparse(node.func)} with {len(args)} arguments")
             for a, src in zip(args, node.args, strict=True):
                 if not a.type.scalar:
-                    self.refuse(src, f"{ast.unparse(node.func)} of a {a.type}")
+                    self.refuse(src, f"{ast.unparse(node.func)} of {a.type.named}")
 
         try:
             hash(callee)

@@ -5,17 +5,22 @@
 :func:`mismatches` compares the two bit for bit (a NaN equals any NaN: the C
 standard leaves which NaN an operation returns open). :func:`random_measurements`
 draws inputs that reach the corners of a core: zeros, repeated values, sign
-changes at every scale.
+changes at every scale. :func:`against_simulation` replays a run's recorded
+measurements through the C and compares with the run's own records.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
-from slidingmode.export.harness import OUTPUT_SIGNALS, Episode
+from slidingmode.export import toolchain
+from slidingmode.export.c_module import CSources
+from slidingmode.export.harness import OUTPUT_SIGNALS, Episode, episode
 from slidingmode.export.plan import DigitalPlan
+from slidingmode.sim.result import SimResult
 
 
 def replay(plans: list[DigitalPlan], episodes: list[Episode]) -> list[dict[str, np.ndarray]]:
@@ -81,3 +86,21 @@ def random_measurements(rng: np.random.Generator, n: int, centre: Sequence[float
     if nan_rate > 0.0:
         y[rng.random((n, m)) < nan_rate] = np.nan
     return y
+
+
+def recorded(result: SimResult) -> dict[str, np.ndarray]:
+    """A result's signals, laid out as the C driver's outputs."""
+    out = {"w": result.w, "u": result.u, "s": result.s, "z": result.z, "r": result.r}
+    if result.info:
+        out["info"] = np.column_stack(list(result.info.values()))
+    return out
+
+
+def against_simulation(sources: CSources, plan: DigitalPlan, result: SimResult,
+                       folder: Path) -> list[str]:
+    """Build the C with the replay driver in ``folder``, feed it the measurements that
+    ``result`` recorded, and list where its signals differ from the result's
+    (:func:`mismatches`)."""
+    exe = toolchain.build_driver(sources, folder)
+    got, _ = toolchain.run_driver(exe, plan, [episode(plan, result.t, result.y)], folder)
+    return mismatches(got, [recorded(result)])

@@ -1,0 +1,53 @@
+"""A core outside the translated subset is refused, naming the construct, file and line."""
+
+from __future__ import annotations
+
+import inspect
+
+import pytest
+
+from slidingmode.errors import BlockError
+from slidingmode.export.ir import ARRAY, FLOAT
+from slidingmode.export.translate import Translator, UnsupportedCore
+from tests.export import bad_cores
+
+CONTROLLER = (FLOAT, ARRAY, ARRAY, ARRAY, ARRAY, ARRAY)
+
+
+def line_of(fn: object, text: str) -> int:
+    """The file line of the first source line of ``fn`` that holds ``text``."""
+    lines, start = inspect.getsourcelines(fn.py_func)  # type: ignore[attr-defined]
+    return start + next(i for i, line in enumerate(lines) if text in line)
+
+
+@pytest.mark.parametrize(("core", "text", "construct"), [
+    (bad_cores.numpy_call, "np.sqrt", "the call of np.sqrt (numpy.sqrt)"),
+    (bad_cores.list_literal, "[1.0, 2.0]", "a list"),
+    (bad_cores.calls_plain_python, "plain_helper(s[0])",
+     "the call of plain_helper, a plain Python function"),
+    (bad_cores.writing_call_inside_an_expression, "bump(st)",
+     "the call of bump, which writes an array, inside a larger expression"),
+    (bad_cores.float_and, "s[0] and s[1]", "`s[0] and s[1]` on the float `s[0]`"),
+    (bad_cores.integer_power_of_an_integer, "n ** 2", "an integer power of an integer"),
+    (bad_cores.array_arithmetic, "(s + p)", "`s + p` on an array and an array"),
+])
+def test_the_message_names_the_construct_and_its_file_and_line(core, text, construct) -> None:
+    with pytest.raises(UnsupportedCore) as err:
+        Translator().entry("controller", core, CONTROLLER)
+    message = str(err.value)
+    where = f"tests/export/bad_cores.py:{line_of(core, text)}: "
+    assert message.startswith(where), message
+    assert construct in message, message
+    assert "outside the subset the C export translates" in message
+    assert isinstance(err.value, BlockError)  # the CLI's bad input: exit 2
+
+
+def test_a_helper_that_may_return_none_is_refused_at_its_definition() -> None:
+    with pytest.raises(UnsupportedCore, match=r"bad_cores.py:\d+: a function that returns a "
+                                              r"value on one path and None on another"):
+        Translator().entry("controller", bad_cores.calls_returns_on_one_path, CONTROLLER)
+
+
+def test_a_plain_python_core_is_refused() -> None:
+    with pytest.raises(UnsupportedCore, match="plain_helper is not a compiled function"):
+        Translator().entry("controller", bad_cores.plain_helper, (FLOAT,))
