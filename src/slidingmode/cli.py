@@ -80,20 +80,23 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(argv: list[str] | None) -> int:
+    rc = _exit_code(argv)
+    if rc == EXIT_INTERRUPTED:  # typer turns Ctrl-C into this code, silently
+        err_console.print("interrupted", markup=False, highlight=False)
+    return rc
+
+
+def _exit_code(argv: list[str] | None) -> int:
     try:
         # without standalone mode click returns typer.Exit's code instead of raising it
         rc = app(args=argv, standalone_mode=False)
-    except KeyboardInterrupt:
-        err_console.print("interrupted", markup=False, highlight=False)
-        return EXIT_INTERRUPTED
     except typer.Exit as exc:
         return exc.exit_code
     except (ParameterError, ConfigError, BlockError) as exc:
         _error(str(exc))
         return EXIT_BAD_INPUT
-    except typer.Abort:  # click's own Ctrl-C
-        err_console.print("interrupted", markup=False, highlight=False)
-        return EXIT_INTERRUPTED
+    except typer.Abort:
+        return EXIT_FAILURE
     except Exception as exc:
         if hasattr(exc, "show") and hasattr(exc, "exit_code"):  # click usage errors: exit 2
             exc.show()

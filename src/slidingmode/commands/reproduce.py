@@ -3,7 +3,10 @@
 Each id is a registered experiment (``table_5_1``, ``fig_1_5``, ...); no id runs
 them all. Every experiment prints the thesis's values beside ours with their
 ratio and writes its figures into ``--out``, with ``results.json`` and
-``summary.md`` (the side-by-side table in Markdown).
+``summary.md`` (the side-by-side table in Markdown). The run ends with the
+verdict (:mod:`slidingmode.experiments.verdict`). The files are published into
+``--out`` together at the end (:mod:`slidingmode.outputs`): an interrupted run
+leaves the earlier files as they were; no other file there is touched.
 """
 
 from __future__ import annotations
@@ -52,9 +55,9 @@ def thesis_order(id_: str) -> tuple[int, int, int]:
     return int(chapter), int(number), 0 if kind == "table" else 1
 
 
-def markdown(outcomes: list[Any]) -> str:
-    """The side-by-side tables of every outcome, as Markdown."""
-    lines = ["# slidingmode reproduce: thesis vs ours", ""]
+def markdown(outcomes: list[Any], verdict: list[str]) -> str:
+    """The verdict, then the side-by-side tables of every outcome, as Markdown."""
+    lines = ["# slidingmode reproduce: thesis vs ours", "", "```", *verdict, "```", ""]
     for oc in outcomes:
         lines += [f"## {oc.id}: {oc.title}", ""]
         if oc.error is not None:
@@ -107,40 +110,53 @@ def register(app: typer.Typer) -> None:
         """Reproduce the thesis's simulation studies: thesis vs ours, with figures."""
         import slidingmode  # noqa: F401 - importing the package fills the registry
         from slidingmode import registry
+        from slidingmode.experiments.verdict import verdict
+        from slidingmode.outputs import OutputSet
 
         chosen = list(ids) if ids else sorted(registry.ids("experiment"), key=thesis_order)
         for id_ in chosen:
             registry.get("experiment", id_)  # UnknownBlockError names the known ids: exit 2
         console = Console(stderr=as_json, width=max(Console().width, 150))
         outcomes = []
-        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn(
-                "{task.completed}/{task.total}"), TimeElapsedColumn(),
+        with OutputSet(out) as staged, Progress(
+                TextColumn("{task.description}"), BarColumn(), TextColumn(
+                    "{task.completed}/{task.total}"), TimeElapsedColumn(),
                 console=Console(stderr=True), transient=True) as bar:
             task = bar.add_task("reproducing", total=len(chosen))
             for id_ in chosen:
                 bar.update(task, description=f"reproducing {id_}")
-                experiment = registry.get("experiment", id_)()
-                try:
-                    outcome = experiment.run(out, quick=quick)
-                except Exception as exc:  # one broken study must not stop the others
-                    from slidingmode.experiments.base import Outcome
-
-                    outcome = Outcome(id_, experiment.title, [], [], [], [], 0.0,
-                                      error=f"{type(exc).__name__}: {exc}")
+                outcome = run_experiment(id_, registry.get("experiment", id_)(),
+                                         staged.staging, quick)
+                outcome.figures = [out / p.name for p in outcome.figures]  # once published
                 outcomes.append(outcome)
                 if not as_json:
                     bar.console.print()  # keep the table clear of the bar
                     print_outcome(console, outcome)
                 bar.advance(task)
-        payload = {oc.id: oc.as_dict() for oc in outcomes}
-        write_json(out / "results.json", payload)
-        write_text(out / "summary.md", markdown(outcomes))
+            judged = verdict(outcomes)
+            payload = {oc.id: oc.as_dict() for oc in outcomes}
+            write_json(staged.path("results.json"), payload)
+            write_text(staged.path("summary.md"), markdown(outcomes, judged.lines()))
         if as_json:
             typer.echo(json.dumps(payload, indent=1))
         else:
             total = sum(oc.seconds for oc in outcomes)
             console.print(f"{len(outcomes)} experiment(s) in {total:.1f} s; wrote "
                           f"{out}/results.json, {out}/summary.md and the figures")
+        for line in judged.lines():
+            console.print(line, markup=False, highlight=False, soft_wrap=True)
         failed = [oc.id for oc in outcomes if oc.error is not None]
         if failed:  # exit 1, after every other experiment has been run and written
             raise SlidingModeError(f"{len(failed)} experiment(s) failed: {', '.join(failed)}")
+
+
+def run_experiment(id_: str, experiment: Any, out: Path, quick: bool) -> Any:
+    """The outcome of the experiment ``id_`` (figures into ``out``), or of its failure:
+    one broken study must not stop the others."""
+    from slidingmode.experiments.base import Outcome
+
+    try:
+        return experiment.run(out, quick=quick)
+    except Exception as exc:
+        return Outcome(id_, experiment.title, [], [], [], [], 0.0,
+                       error=f"{type(exc).__name__}: {exc}")

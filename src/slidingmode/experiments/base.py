@@ -49,6 +49,15 @@ def thesis_value(study: str, case: str, metric: str, index: int | None = None) -
     return value if index is None else value[index]
 
 
+def thesis_number(thesis: float | str | None) -> float | None:
+    """A thesis value as a number to rank by: itself, the bound of its text ("<5s": 5),
+    or None where the thesis shows only a figure."""
+    if isinstance(thesis, str):
+        match = _BOUND.match(thesis)
+        return None if match is None else float(match.group(2))
+    return None if thesis is None else float(thesis)
+
+
 @dataclass(frozen=True)
 class Row:
     """One compared value: the thesis's beside ours.
