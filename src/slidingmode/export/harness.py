@@ -10,8 +10,9 @@ float64 numbers in the machine's byte order::
 
 and, from a reset at the start of each episode, writes every sample's
 ``w, u, s, z, info, r``. Given a number of repeats as a third argument it
-first times the first episode that many times (each from a reset) and prints
-the best nanoseconds per step. The tests and ``slidingmode export-c --verify``
+times the first episode that many times instead (each pass from a reset, the
+inputs in memory), prints the best nanoseconds per step and writes the outputs
+of the other episodes only. The tests and ``slidingmode export-c --verify``
 compare its output with the compiled Python cores on the same inputs; the
 benchmark reads its timing.
 """
@@ -129,8 +130,10 @@ int main(int argc, char **argv)
             return 5;
         }
         fill(in, rows, n * (1 + SM_N_Y));
-        if (e == 0 && repeats > 0) {
+        if (e == 0 && repeats > 0) {  /* timed, not written */
             printf("%.6f\n", time_steps(&params, rows, n, repeats));
+            free(rows);
+            continue;
         }
         SM_reset(&state, &params);
         for (k = 0; k < n; ++k) {

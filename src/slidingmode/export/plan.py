@@ -115,10 +115,15 @@ class DigitalPlan:
     def arg_types(self, role: Role) -> tuple[Type, ...]:
         return tuple(FLOAT if a == "t" else ARRAY for a in role.args)
 
+    def block_id(self, block: str) -> str:
+        """The registered id of a block, else its class's name."""
+        cls = type(self.blocks[block])
+        return cls.id or cls.__qualname__
+
     def describe(self, block: str) -> str:
-        """``id (Class)`` of a block, for comments."""
-        b = self.blocks[block]
-        return f"{type(b).id or type(b).__qualname__} ({type(b).__module__}.{type(b).__qualname__})"
+        """``id (module.Class)`` of a block, for comments."""
+        cls = type(self.blocks[block])
+        return f"{self.block_id(block)} ({cls.__module__}.{cls.__qualname__})"
 
 
 def plan_of(digital: DigitalController, name: str) -> DigitalPlan:

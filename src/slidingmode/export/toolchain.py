@@ -13,6 +13,8 @@ import subprocess
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+
 from slidingmode.bench.c_loops import compiler as host_compiler
 from slidingmode.export.c_module import CSources
 from slidingmode.export.harness import Episode, driver_source, read_outputs, write_inputs
@@ -80,17 +82,18 @@ def build_driver(sources: CSources, folder: Path, compiler: str | None = None,
 
 def run_driver(exe: Path, plan: DigitalPlan, episodes: list[Episode], folder: Path,
                repeats: int = 0, runner: Sequence[str] = ()
-               ) -> tuple[list[dict[str, object]], float | None]:
+               ) -> tuple[list[dict[str, np.ndarray]], float | None]:
     """Replay ``episodes`` through the driver; returns its outputs per episode
-    (:func:`~slidingmode.export.harness.read_outputs`) and, with ``repeats``, the best
-    time per step of the first episode in ns. ``runner`` prefixes the command (an
-    emulator)."""
+    (:func:`~slidingmode.export.harness.read_outputs`) and None or, with ``repeats``,
+    the best time per step of the first episode in ns (that episode is timed, its
+    outputs not written). ``runner`` prefixes the command (an emulator)."""
     inputs, outputs = folder / "inputs.f64", folder / "outputs.f64"
     write_inputs(inputs, episodes)
     cmd = [*runner, str(exe), str(inputs), str(outputs)] + ([str(repeats)] if repeats else [])
     proc = _run(cmd, "running the replay driver")
-    ns = float(proc.stdout.split()[0]) if repeats else None
-    return read_outputs(outputs, plan, episodes), ns  # type: ignore[return-value]
+    if not repeats:
+        return read_outputs(outputs, plan, episodes), None
+    return read_outputs(outputs, plan, episodes[1:]), float(proc.stdout.split()[0])
 
 
 def section_sizes(obj: Path) -> dict[str, int]:
