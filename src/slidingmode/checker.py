@@ -31,37 +31,42 @@ from slidingmode.references.base import N_DERIVATIVES, Reference
 from slidingmode.schemes.base import Scheme
 from slidingmode.shakedown import block_name
 
-Draw = Callable[[np.random.Generator, dict[str, np.ndarray]], dict[str, np.ndarray]]
+#: ``draw(rng, carried, probe)``: one input of every core, on probes or not
+Draw = Callable[[Any, dict[str, np.ndarray], bool], dict[str, np.ndarray]]
 
 
-def _call(block: Any, core: str, t: float | None, *args: Arg) -> dict[str, np.ndarray]:
-    return checked_call(block_name(block, core), getattr(type(block), core), t, args)
+def _call(block: Any, core: str, t: float | None, *args: Arg,
+          probe: bool = True) -> dict[str, np.ndarray]:
+    return checked_call(block_name(block, core), getattr(type(block), core), t, args,
+                        probe=probe)
 
 
-def _near(center: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+def _near(center: np.ndarray, rng: Any) -> np.ndarray:
     """A random point within about 1 % of ``center`` (and 0.01 of zero)."""
     noise = rng.standard_normal((2, center.size))
     return center * (1.0 + 1e-2 * noise[0]) + 1e-2 * noise[1]
 
 
 def _plant_draw(plant: Plant, center: np.ndarray) -> Draw:
-    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def draw(rng: Any, carried: dict[str, np.ndarray], probe: bool) -> dict[str, np.ndarray]:
         t = float(rng.uniform(0.0, 10.0))
         xs = _near(center, rng)
         w = rng.standard_normal(plant.n_inputs)
         p = Arg("p", PARAMS, plant.params)
         out = _call(plant, "rhs_core", t, Arg("x", INPUT, xs), Arg("w", INPUT, w), p,
-                    Arg("dx", OUTPUT, np.zeros(plant.n_states), "the plant's state_names"))
+                    Arg("dx", OUTPUT, np.zeros(plant.n_states), "the plant's state_names"),
+                    probe=probe)
         out |= _call(plant, "measure_core", t, Arg("x", INPUT, xs), p,
-                     Arg("y", OUTPUT, np.zeros(plant.n_outputs), "the plant's outputs"))
-        out |= _call(plant, "project_core", t, Arg("x", STATE, xs), p)
+                     Arg("y", OUTPUT, np.zeros(plant.n_outputs), "the plant's outputs"),
+                     probe=probe)
+        out |= _call(plant, "project_core", t, Arg("x", STATE, xs), p, probe=probe)
         return out
 
     return draw
 
 
 def _controller_draw(ctrl: Controller) -> Draw:
-    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def draw(rng: Any, carried: dict[str, np.ndarray], probe: bool) -> dict[str, np.ndarray]:
         return _call(ctrl, "core", float(rng.uniform(0.0, 10.0)),
                      Arg("s", INPUT, rng.standard_normal(ctrl.needs),
                          f"the controller declares needs = {ctrl.needs}"),
@@ -69,43 +74,46 @@ def _controller_draw(ctrl: Controller) -> Draw:
                      Arg("info", OUTPUT, np.zeros(len(ctrl.info_names)),
                          f"the controller declares info_names = {ctrl.info_names!r}"),
                      Arg("u", OUTPUT, np.zeros(ctrl.n_controls),
-                         f"the controller declares n_controls = {ctrl.n_controls}"))
+                         f"the controller declares n_controls = {ctrl.n_controls}"),
+                     probe=probe)
 
     return draw
 
 
 def _estimator_draw(est: Estimator, y_center: np.ndarray) -> Draw:
-    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def draw(rng: Any, carried: dict[str, np.ndarray], probe: bool) -> dict[str, np.ndarray]:
         return _call(est, "core", float(rng.uniform(0.0, 10.0)),
                      Arg("y", INPUT, _near(y_center, rng)),
                      Arg("p", PARAMS, est.params), Arg("st", STATE, carried["st"]),
-                     Arg("z", OUTPUT, np.zeros(len(est.output_names)), "the estimates"))
+                     Arg("z", OUTPUT, np.zeros(len(est.output_names)), "the estimates"),
+                     probe=probe)
 
     return draw
 
 
 def _reference_draw(ref: Reference) -> Draw:
-    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def draw(rng: Any, carried: dict[str, np.ndarray], probe: bool) -> dict[str, np.ndarray]:
         return _call(ref, "core", float(rng.uniform(0.0, 10.0)), Arg("p", PARAMS, ref.params),
                      Arg("r", OUTPUT, np.zeros(N_DERIVATIVES),
-                         "r and its first three derivatives"))
+                         "r and its first three derivatives"), probe=probe)
 
     return draw
 
 
 def _scheme_draw(scheme: Scheme, z_center: np.ndarray, n_controls: int, n_inputs: int) -> Draw:
-    def draw(rng: np.random.Generator, carried: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def draw(rng: Any, carried: dict[str, np.ndarray], probe: bool) -> dict[str, np.ndarray]:
         t = float(rng.uniform(0.0, 10.0))
         z = Arg("z", INPUT, _near(z_center, rng))
         r = Arg("r", INPUT, rng.standard_normal(N_DERIVATIVES))
         p = Arg("p", PARAMS, scheme.params)
         out = _call(scheme, "sliding_core", t, z, r, p, Arg("st", STATE, carried["st"]),
                     Arg("s", OUTPUT, np.zeros(len(scheme.sliding_names)),
-                        "the sliding variables the scheme binds"))
+                        "the sliding variables the scheme binds"), probe=probe)
         out |= _call(scheme, "actuate_core", t, z, r,
                      Arg("u", INPUT, rng.standard_normal(n_controls)), p,
                      Arg("st", STATE, out["st"]),
-                     Arg("w", OUTPUT, np.zeros(n_inputs), "the plant's input_names"))
+                     Arg("w", OUTPUT, np.zeros(n_inputs), "the plant's input_names"),
+                     probe=probe)
         return out
 
     return draw
@@ -131,21 +139,29 @@ def _measured(plant: Plant | None, n_channels: int) -> tuple[str, ...]:
     return ("y",) if n_channels == 1 else tuple(f"y{c}" for c in range(n_channels))
 
 
-def _sequence(draw: Draw, state0: np.ndarray, draws: int, seed: int) -> list[np.ndarray]:
-    """Every output of ``draws`` draws from ``state0``, the state carried between them."""
-    rng = np.random.default_rng(seed)
+def _sequence(draw: Draw, state0: np.ndarray, draws: int, rng: Any,
+              probe_draws: int) -> tuple[list[np.ndarray], dict[str, float]]:
+    """Every output of ``draws`` draws from ``state0``, the state carried between them
+    (the first ``probe_draws`` on probes), and each output's largest ``|value|``."""
     carried = {"st": state0.copy()}
     outputs: list[np.ndarray] = []
-    for _ in range(draws):
-        out = draw(rng, carried)
+    largest: dict[str, float] = {}
+    for k in range(draws):
+        out = draw(rng, carried, k < probe_draws)
         carried = {"st": out.get("st", carried["st"])}
-        outputs += [out[k] for k in sorted(out)]
-    return outputs
+        for name in sorted(out):
+            outputs.append(out[name])
+            if out[name].size:  # np.maximum keeps a NaN
+                biggest = np.max(np.abs(out[name]))
+                largest[name] = float(np.maximum(largest.get(name, biggest), biggest))
+    return outputs, largest
 
 
 def check_block(block: Any, *, plant: Plant | None = None,
                 controller: Controller | None = None, estimator: Estimator | None = None,
-                x: Any = None, draws: int = 50, seed: int = 0) -> dict[str, Any]:
+                x: Any = None, draws: int = 50, seed: int = 0,
+                inputs: Callable[[], Any] | None = None,
+                probe_draws: int | None = None) -> dict[str, Any]:
     """Check ``block`` over ``draws`` random inputs; raise :class:`BlockError` at a fault.
 
     Parameters
@@ -165,11 +181,22 @@ def check_block(block: Any, *, plant: Plant | None = None,
         Number of random inputs (each call of each core is one draw).
     seed : int
         Seed of the random inputs.
+    inputs : callable, optional
+        Returns a new source of the inputs, called once per pass over the draws
+        (each pass must give the same values): an object with numpy's
+        ``standard_normal(size)`` and ``uniform(low, high)``. Default
+        ``numpy.random.default_rng(seed)``; the fuzzer (:mod:`slidingmode.fuzzing`)
+        gives Hypothesis's values this way.
+    probe_draws : int, optional
+        Run the first ``probe_draws`` draws on probes and the others on plain
+        arrays (faster; see :func:`~slidingmode.probes.checked_call`); default all.
 
     Returns
     -------
     dict
-        ``block`` (its class name), ``cores`` (those checked) and ``draws``.
+        ``block`` (its class name), ``cores`` (those checked), ``draws`` and
+        ``max_abs``, each output's largest ``|value|`` over the draws (NaN if one
+        was NaN).
     """
     block = copy.deepcopy(block)  # binding and stepping must not touch the caller's block
     state0 = getattr(block, "state", np.zeros(1)).copy()
@@ -206,8 +233,10 @@ def check_block(block: Any, *, plant: Plant | None = None,
     else:
         raise ParameterError(f"block={block!r} must be a Plant, Controller, Estimator, Scheme "
                              "or Reference instance")
-    first = _sequence(draw, state0, draws, seed)
-    again = _sequence(draw, state0, draws, seed)
+    source = inputs or (lambda: np.random.default_rng(seed))
+    probed = draws if probe_draws is None else probe_draws
+    first, largest = _sequence(draw, state0, draws, source(), probed)
+    again, _ = _sequence(draw, state0, draws, source(), probed)
     for k, (a, b) in enumerate(zip(first, again, strict=True)):
         if a.tobytes() != b.tobytes():
             raise BlockError(f"{block_name(block, cores[-1])} is not deterministic: the same "
@@ -219,4 +248,5 @@ def check_block(block: Any, *, plant: Plant | None = None,
         if block.state.tobytes() != state0.tobytes():
             raise BlockError(f"{block_name(block, cores[0])}: reset() does not restore the "
                              "initial state")
-    return {"block": type(block).__qualname__, "cores": cores, "draws": draws}
+    return {"block": type(block).__qualname__, "cores": cores, "draws": draws,
+            "max_abs": largest}

@@ -149,7 +149,7 @@ def _same_bits(a: np.ndarray, b: np.ndarray) -> int:
 
 
 def checked_call(where: str, fn: Callable[..., Any], t: float | None, args: Sequence[Arg],
-                 *, compare: bool = True) -> dict[str, np.ndarray]:
+                 *, compare: bool = True, probe: bool = True) -> dict[str, np.ndarray]:
     """Run the core ``fn`` on ``(t, *args)`` (no ``t`` when None), checked.
 
     The Python version runs on probes: a read or write outside an array, a write
@@ -158,9 +158,16 @@ def checked_call(where: str, fn: Callable[..., Any], t: float | None, args: Sequ
     compiled and ``compare`` is set, the compiled version runs on plain copies
     and must give the same bits in every state and output.
 
+    Without ``probe`` the Python version runs on plain copies too, about twenty
+    times faster: it still fails on a returned value, a NaN from finite inputs,
+    a Python error (numpy refuses an index past the end) and a compiled/Python
+    difference, but not on a negative index, a write to an input or an output
+    entry left unwritten.
+
     Returns the arrays after the Python call, by name (states and outputs).
     """
-    probes = [_probe(where, a) for a in args]
+    probes = ([_probe(where, a) for a in args] if probe
+              else [np.array(a.values, dtype=np.float64) for a in args])
     # params may hold NaN on purpose (an optional parameter not given)
     finite_inputs = all(np.isfinite(a.values).all() for a in args if a.role in (INPUT, STATE))
     lead = () if t is None else (t,)
@@ -176,12 +183,12 @@ def checked_call(where: str, fn: Callable[..., Any], t: float | None, args: Sequ
         raise BlockError(f"{where} returns {type(result).__name__} {result!r:.60}: a core "
                          "writes its results into its output array and returns nothing")
     after: dict[str, np.ndarray] = {}
-    for probe, a in zip(probes, args, strict=True):
-        values = probe.view(np.ndarray)
-        if a.role == OUTPUT and not probe.written.all():
-            i = int(np.flatnonzero(~probe.written)[0])
+    for checked, a in zip(probes, args, strict=True):
+        values = checked.view(np.ndarray)
+        if probe and a.role == OUTPUT and not checked.written.all():
+            i = int(np.flatnonzero(~checked.written)[0])
             raise BlockError(f"{where} never writes {a.name}[{i}]: a core must write every "
-                             f"entry of {a.name} ({probe.shape[0]}) at every call")
+                             f"entry of {a.name} ({checked.shape[0]}) at every call")
         if a.role in (OUTPUT, STATE):
             bad = np.flatnonzero(np.isnan(values))
             if bad.size and finite_inputs:

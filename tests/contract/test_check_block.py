@@ -12,6 +12,7 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 import pytest
 
 from slidingmode import BlockError, ParameterError, check_block, registry
@@ -74,7 +75,9 @@ CONTROLLERS = [pytest.param(cid, ex.kwargs, id=f"{cid}[{ex.label}]" if ex.label 
 def test_every_controller_passes(cid: str, kwargs: dict[str, Any]) -> None:
     ctrl = quiet(lambda: registry.get("controller", cid)(Te=TE, **kwargs))
     report = check_block(ctrl, draws=40)
-    assert report == {"block": type(ctrl).__qualname__, "cores": ["core"], "draws": 40}
+    assert report == {"block": type(ctrl).__qualname__, "cores": ["core"], "draws": 40,
+                      "max_abs": report["max_abs"]}
+    assert {"st", "u"} <= set(report["max_abs"]) and np.isfinite(report["max_abs"]["u"])
 
 
 @pytest.mark.parametrize("pid", package_ids("plant"))
