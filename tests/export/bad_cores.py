@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from slidingmode.compiled import compiled
 
@@ -63,3 +64,8 @@ def calls_returns_on_one_path(t, s, p, st, info, u):
 @compiled
 def array_arithmetic(t, s, p, st, info, u):
     u[0] = (s + p)[0]
+
+
+@njit(fastmath=True)
+def fast_core(t, s, p, st, info, u):
+    u[0] = -s[0]

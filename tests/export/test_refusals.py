@@ -51,3 +51,8 @@ def test_a_helper_that_may_return_none_is_refused_at_its_definition() -> None:
 def test_a_plain_python_core_is_refused() -> None:
     with pytest.raises(UnsupportedCore, match="plain_helper is not a compiled function"):
         Translator().entry("controller", bad_cores.plain_helper, (FLOAT,))
+
+
+def test_a_fastmath_core_is_refused() -> None:
+    with pytest.raises(UnsupportedCore, match="fast_core is compiled with fastmath"):
+        Translator().entry("controller", bad_cores.fast_core, CONTROLLER)

@@ -199,6 +199,9 @@ def c_name(name: str) -> str:
     name that C, math.h or this emitter's prefixes reserve gets ``v_`` in front."""
     if name.startswith("$"):
         return f"sm_t{name[1:]}"
+    if not name.isascii():  # Python's identifiers may be Unicode; GCC's -pedantic C99 not
+        name = "".join(c if c.isascii() else f"_u{ord(c):04x}" for c in name)
+        return f"v_{name}"
     if (name in C_KEYWORDS or name in MATH_NAMES or name.startswith(("_", "sm_", "f_", "v_"))):
         return f"v_{name}"
     return name

@@ -108,6 +108,11 @@ class Translator:
     def specialize(self, fn: CPUDispatcher, arg_types: tuple[Type, ...],
                    site: str | None) -> ir.Function:
         """The translation of ``fn`` for ``arg_types`` (translated on first use)."""
+        if fn.targetoptions.get("fastmath"):
+            raise UnsupportedCore(f"{fx.describe(fn.py_func)} is compiled with fastmath, which "
+                                  "lets LLVM reorder and contract its arithmetic: the C export "
+                                  "reproduces IEEE arithmetic only (and so does the "
+                                  "simulator's pure-Python path)")
         key = (fn, arg_types)
         if key in self._done:
             return self.program.functions[self._done[key]]
@@ -464,6 +469,8 @@ class FunctionTranslator:
         if isinstance(value, bool | np.bool_):
             return ir.Const(BOOL, bool(value))
         if isinstance(value, int | np.integer):
+            if not -(2**63) <= int(value) < 2**63:
+                self.refuse(node, f"the integer {value} beyond int64")
             return ir.Const(INT, int(value))
         if isinstance(value, float | np.floating):
             return ir.Const(FLOAT, float(value))
