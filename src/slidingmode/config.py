@@ -70,7 +70,7 @@ from slidingmode.plants.base import Plant
 from slidingmode.references import Reference
 from slidingmode.schemes.base import Scheme
 from slidingmode.sim import provenance
-from slidingmode.sim.engine import Progress, simulate
+from slidingmode.sim.engine import Progress, initial_state, prepare, simulate
 from slidingmode.sim.noise import Noise
 from slidingmode.sim.result import SimResult
 
@@ -307,6 +307,17 @@ class Run:
     @property
     def bounds(self) -> Bounds:
         return Bounds(**self.config.bounds.model_dump())
+
+    def check(self) -> None:
+        """Everything the loop checks before its first step, without running it: Te a
+        whole multiple of dt, the blocks' sizes, x0 and the limits against the plant
+        (:func:`~slidingmode.sim.engine.prepare`, which also picks, and the first time
+        compiles, the loop that :meth:`simulate` will run)."""
+        cfg = self.config
+        prepare(self.plant, self.controller, Te=cfg.Te, dt=cfg.dt, t_final=cfg.t_final,
+                estimator=self.estimator, scheme=self.scheme, reference=self.reference,
+                noise=self.noise, method=cfg.method, limits=cfg.limits)
+        initial_state(self.plant, cfg.x0)
 
     def simulate(self, progress: Progress | None = None) -> SimResult:
         """Run the configured loop.

@@ -6,8 +6,9 @@ are written into a staging folder inside ``--out`` (on the same file system,
 so a move is a rename) and moved onto their names at the end, with Ctrl-C
 held back and the folder locked against another publisher for those few
 renames. An error or Ctrl-C before then removes the staging folder and leaves
-the old set as it was. Opening the set creates ``--out`` and the staging
-folder: a folder that cannot be written is refused before anything runs.
+the old set as it was (and no ``--out`` folder if there was none). Opening the
+set creates ``--out`` and the staging folder: a folder that cannot be written
+is refused before anything runs.
 """
 
 from __future__ import annotations
@@ -48,8 +49,10 @@ class OutputSet:
         self.owned = frozenset(owned)
         self.staging = self.folder
         self.published = False
+        self.created: list[Path] = []  # the folders opening the set made, deepest first
 
     def __enter__(self) -> OutputSet:
+        self.created = [f for f in (self.folder, *self.folder.parents) if not f.exists()]
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
             self.staging = Path(tempfile.mkdtemp(prefix=STAGING_PREFIX, dir=self.folder))
@@ -60,7 +63,7 @@ class OutputSet:
                               f"to ({reason})") from None
         taken = sorted(n for n in self.owned if (self.folder / n).is_dir())
         if taken:
-            shutil.rmtree(self.staging)
+            self.__exit__(ConfigError, None, None)
             raise ConfigError(f"--out={str(self.folder)!r}: {taken[0]!r} is a folder; it is "
                               "left as it is: give another --out")
         return self
@@ -88,6 +91,9 @@ class OutputSet:
                 self.publish()
         finally:
             shutil.rmtree(self.staging, ignore_errors=True)
+            for folder in self.created if not self.published else ():
+                with contextlib.suppress(OSError):  # another process wrote into it: it stays
+                    folder.rmdir()
 
 
 @contextlib.contextmanager

@@ -261,9 +261,13 @@ def point_config(definition: dict[str, Any], point: dict[str, Any]) -> dict[str,
     return data
 
 
+def _described(point: dict[str, Any]) -> str:
+    return ", ".join(f"{k}={v!r}" for k, v in point.items())
+
+
 def build_point(definition: dict[str, Any], point: dict[str, Any], index: int) -> Run:
     """Validate and build the blocks of one point; errors name the point."""
-    source = f"sweep point {index} ({', '.join(f'{k}={v!r}' for k, v in point.items())})"
+    source = f"sweep point {index} ({_described(point)})"
     try:
         return build(parse_config(point_config(definition, point), source))
     except (ConfigError, ParameterError) as exc:
@@ -271,12 +275,23 @@ def build_point(definition: dict[str, Any], point: dict[str, Any], index: int) -
         raise type(exc)(msg) from None
 
 
+def check_point(definition: dict[str, Any], point: dict[str, Any], index: int) -> Run:
+    """The run of one point, checked as it would be before its first step
+    (:meth:`Run.check`); errors name the point."""
+    run = build_point(definition, point, index)
+    try:
+        run.check()
+    except ParameterError as exc:
+        raise ParameterError(f"sweep point {index} ({_described(point)}): {exc}") from None
+    return run
+
+
 def load_sweep(path: str | Path, progress: Progress | None = None) -> Sweep:
     """Read, validate and expand a sweep file, and validate its points.
 
-    A sweep of at most :data:`VALIDATE_ALL` points has every point built once;
+    A sweep of at most :data:`VALIDATE_ALL` points has every point checked once;
     a larger one every grid value (with the other keys at their first values)
-    and the points of its first chunk, the others being built before their
+    and the points of its first chunk, the others being checked before their
     chunk runs. ``progress(done, total)`` is called as the points are checked.
     """
     path = Path(path)
@@ -296,7 +311,7 @@ def load_sweep(path: str | Path, progress: Progress | None = None) -> Sweep:
     for done, i in enumerate(checked):
         if progress is not None and done % 256 == 0:
             progress(done, len(checked))
-        build_point(definition, sweep.points[i], i)
+        check_point(definition, sweep.points[i], i)
     if progress is not None:
         progress(len(checked), len(checked))
     return sweep
@@ -336,7 +351,7 @@ def evaluate_chunk(definition: dict[str, Any], index: int, workers: int | None =
     """
     sweep = Sweep.of(definition)
     indices = list(sweep.chunk(index))
-    runs = [build_point(definition, sweep.points[i], i) for i in indices]
+    runs = [check_point(definition, sweep.points[i], i) for i in indices]
     groups: dict[tuple, list[int]] = {}
     for j, run in enumerate(runs):
         groups.setdefault(_group_key(run), []).append(j)
@@ -472,12 +487,15 @@ def check_scheduler(address: str) -> str:
     naming it (dask would raise a ValueError or TypeError from deep inside)."""
     match = _ADDRESS.match(address)
     scheme = (match.group("scheme") or "tcp") if match else None
-    if match is None or scheme not in SCHEMES or not 0 < int(match.group("port")) < 65536:
-        found = (f"scheme {scheme!r} is not one of {', '.join(SCHEMES)}" if match
-                 else "it is not [scheme://]host:port")
-        raise ConfigError(f"--scheduler={address!r}: {found}; give e.g. "
-                          "tcp://127.0.0.1:8786")
-    return f"{scheme}://{match.group('host')}:{match.group('port')}"
+    if match is None:
+        found = "it is not [scheme://]host:port"
+    elif scheme not in SCHEMES:
+        found = f"scheme {scheme!r} is not one of {', '.join(SCHEMES)}"
+    elif not 0 < int(match.group("port")) < 65536:
+        found = f"port {match.group('port')} is not in 1-65535"
+    else:
+        return f"{scheme}://{match.group('host')}:{match.group('port')}"
+    raise ConfigError(f"--scheduler={address!r}: {found}; give e.g. tcp://127.0.0.1:8786")
 
 
 def _local(sweep: Sweep, pending: Sequence[int], workers: int | None,
@@ -539,8 +557,8 @@ def run_sweep(sweep: Sweep, out: str | Path, *, scheduler: str | None = None,
                 progress(n, n)
             return SweepReport(out, n, sweep.n_chunks, 0, sweep.n_chunks)
     folder = _prepare_folder(sweep, out, restart)
-    done = [i for i in range(sweep.n_chunks) if _chunk_file(folder, i).exists()]
-    pending = [i for i in range(sweep.n_chunks) if i not in set(done)]
+    done = {i for i in range(sweep.n_chunks) if _chunk_file(folder, i).exists()}
+    pending = [i for i in range(sweep.n_chunks) if i not in done]
     finished = sum(len(sweep.chunk(i)) for i in done)
     if progress is not None:
         progress(finished, n)

@@ -77,6 +77,7 @@ def register(app: typer.Typer) -> None:
             raise ParameterError(f"--format={fmt!r} must be 'parquet' or 'csv'")
         cfg = load_config(run_file)
         run = build(cfg)
+        run.check()
         warn_unmet_bounds(run)
         with OutputSet(out, OWNED) as staged:
             pause("validated")
