@@ -69,3 +69,9 @@ def array_arithmetic(t, s, p, st, info, u):
 @njit(fastmath=True)
 def fast_core(t, s, p, st, info, u):
     u[0] = -s[0]
+
+
+@compiled
+def writes_its_parameters(t, s, p, st, info, u):
+    p[0] = s[0]
+    u[0] = -p[0]

@@ -6,10 +6,15 @@ import inspect
 
 import pytest
 
+from slidingmode.digital import DigitalController
 from slidingmode.errors import BlockError
+from slidingmode.export.c_module import export_plan
 from slidingmode.export.ir import ARRAY, FLOAT
+from slidingmode.export.plan import plan_of
 from slidingmode.export.translate import Translator, UnsupportedCore
+from slidingmode.plants.double_integrators import PerturbedDoubleIntegrator
 from tests.export import bad_cores
+from tests.export.probe_blocks import Probe
 
 CONTROLLER = (FLOAT, ARRAY, ARRAY, ARRAY, ARRAY, ARRAY)
 
@@ -56,3 +61,14 @@ def test_a_plain_python_core_is_refused() -> None:
 def test_a_fastmath_core_is_refused() -> None:
     with pytest.raises(UnsupportedCore, match="fast_core is compiled with fastmath"):
         Translator().entry("controller", bad_cores.fast_core, CONTROLLER)
+
+
+def test_a_core_that_writes_its_parameters_is_refused() -> None:
+    class WritesP(Probe):
+        core = staticmethod(bad_cores.writes_its_parameters)
+
+    plan = plan_of(DigitalController.for_plant(PerturbedDoubleIntegrator(), WritesP(Te=0.1)),
+                   "w")
+    with pytest.raises(BlockError, match=r"the controller's core \(.*bad_cores.py:\d+ "
+                                         r".*writes_its_parameters\) writes its argument\(s\) p"):
+        export_plan(plan, "test")

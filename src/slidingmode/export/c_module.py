@@ -21,6 +21,7 @@ from pathlib import Path
 
 from slidingmode._version import __version__
 from slidingmode.atomic import write_text
+from slidingmode.errors import BlockError
 from slidingmode.export.c_emit import PRELUDE, CEmitter, float_literal
 from slidingmode.export.plan import BLOCKS, ROLES, SIGNALS, STATEFUL, DigitalPlan
 from slidingmode.export.translate import Translator
@@ -206,7 +207,13 @@ def export_plan(plan: DigitalPlan, origin: str) -> CSources:
     """
     translator = Translator()
     for role in ROLES:
-        translator.entry(role.name, plan.core(role), plan.arg_types(role))
+        func = translator.entry(role.name, plan.core(role), plan.arg_types(role))
+        written = [role.args[i] for i in role.read_only if i in func.writes]
+        if written:
+            # the step hands the cores views of the const parameters and of other
+            # blocks' outputs
+            raise BlockError(f"the {role.block}'s {role.core} ({func.origin}) writes its "
+                             f"argument(s) {', '.join(written)}, which it may only read")
     program = translator.program
     emitter = CEmitter(program)
     functions = [emitter.function(f) for f in program.functions.values()]

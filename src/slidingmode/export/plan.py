@@ -41,22 +41,30 @@ STATEFUL = ("estimator", "scheme", "controller")
 
 @dataclass(frozen=True)
 class Role:
-    """One core call of a sample: the block, its core and its arguments (``p`` and
-    ``st`` are the block's parameters and state, other names are signals)."""
+    """One core call of a sample: the block, its core, its arguments (``p`` and ``st``
+    are the block's parameters and state, other names are signals) and those of them
+    it writes (besides ``st``)."""
 
     name: str
     block: str
     core: str
     args: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+    @property
+    def read_only(self) -> tuple[int, ...]:
+        """Indices of the arguments the core must not write: ``p`` and its inputs."""
+        return tuple(i for i, a in enumerate(self.args) if a not in ("t", "st", *self.outputs))
 
 
 ROLES = (
-    Role("estimator_reset", "estimator", "reset_core", ("y", "p", "st")),
-    Role("estimator", "estimator", "core", ("t", "y", "p", "st", "z")),
-    Role("reference", "reference", "core", ("t", "p", "r")),
-    Role("sliding", "scheme", "sliding_core", ("t", "z", "r", "p", "st", "s")),
-    Role("controller", "controller", "core", ("t", "s", "p", "st", "info", "u")),
-    Role("actuate", "scheme", "actuate_core", ("t", "z", "r", "u", "p", "st", "w")),
+    Role("estimator_reset", "estimator", "reset_core", ("y", "p", "st"), ()),
+    Role("estimator", "estimator", "core", ("t", "y", "p", "st", "z"), ("z",)),
+    Role("reference", "reference", "core", ("t", "p", "r"), ("r",)),
+    Role("sliding", "scheme", "sliding_core", ("t", "z", "r", "p", "st", "s"), ("s",)),
+    Role("controller", "controller", "core", ("t", "s", "p", "st", "info", "u"),
+         ("info", "u")),
+    Role("actuate", "scheme", "actuate_core", ("t", "z", "r", "u", "p", "st", "w"), ("w",)),
 )
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
