@@ -35,6 +35,8 @@ def plant_command(
                                        help="Seconds without a packet before exiting."),
     spin: float = typer.Option(0.0, "--spin", help="Seconds before each answer to poll the "
                                "clock instead of sleeping."),
+    priority: int | None = typer.Option(None, "--priority", help="Serve under SCHED_FIFO at "
+                                        "this priority (1-99; needs the privilege)."),
 ) -> None:
     """Run RUN_FILE's plant in real time, answering each command with the next measurement."""
     from slidingmode import validation
@@ -48,7 +50,7 @@ def plant_command(
     idle_timeout = validation.positive("--idle-timeout", idle_timeout)
     spin = validation.nonnegative("--spin", spin)
     server = PlantServer(build(load_config(run_file)), (host, port),
-                         idle_timeout=idle_timeout, spin=spin)
+                         idle_timeout=idle_timeout, spin=spin, priority=priority)
     try:
         host, port = server.address
         typer.echo(f"{LISTENING}udp://{host}:{port}")
@@ -74,6 +76,8 @@ def control_command(
     fmt: str = typer.Option("parquet", "--format", help="Trajectory format: parquet or csv."),
     spin: float = typer.Option(0.0, "--spin", help="Seconds before each deadline to poll the "
                                "clock instead of sleeping."),
+    priority: int | None = typer.Option(None, "--priority", help="Run under SCHED_FIFO at "
+                                        "this priority (1-99; needs the privilege)."),
     timeout: float = typer.Option(1.0, "--timeout", help="Seconds to wait for a measurement."),
     connect_timeout: float = typer.Option(10.0, "--connect-timeout",
                                           help="Seconds to wait for the plant to answer."),
@@ -97,8 +101,8 @@ def control_command(
     timeout = validation.positive("--timeout", timeout)
     connect_timeout = validation.positive("--connect-timeout", connect_timeout)
     cfg = load_config(run_file)
-    run = hil_loop.control(build(cfg), (host, port), duration, spin=spin, timeout=timeout,
-                           connect_timeout=connect_timeout)
+    run = hil_loop.control(build(cfg), (host, port), duration, spin=spin, priority=priority,
+                           timeout=timeout, connect_timeout=connect_timeout)
     result = run.result
     window = _window(cfg, result.t_end)
     result.save(out / f"trajectory.{fmt}")

@@ -123,8 +123,8 @@ class PlantServer:
 
     def _command(self, packet: Packet, peer: tuple[str, int]) -> None:
         k = packet.seq
-        if math.isnan(self.origin) or k < self.next_seq:
-            return  # before START, or a command already applied
+        if math.isnan(self.origin) or k < self.next_seq or packet.values.size != self.n_w:
+            return  # before START, a command already applied, or not one of this plant's
         arrival = time.monotonic() - self.origin
         self.arrivals.append(arrival - k * self.Te)
         in_progress = math.floor(arrival / self.dt)
