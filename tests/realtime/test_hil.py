@@ -59,7 +59,8 @@ def test_the_controller_against_the_plant_process_writes_simulates_outputs(
     other = tmp_path / "other.toml"
     other.write_text(hil_run_file(0.02))
     out = tmp_path / "out"
-    with plant_process(run_file, idle_timeout=30.0) as plant:
+    # a long idle timeout: the controller compiles and simulates before its first packet
+    with plant_process(run_file, idle_timeout=120.0) as plant:
         where = f"udp://127.0.0.1:{plant.address[1]}"
         # another run file's loop is refused before it starts the plant
         assert main(["hil", "control", str(other), "--plant", where, "--duration", "1"]) == 2

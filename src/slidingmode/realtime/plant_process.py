@@ -48,7 +48,7 @@ def _first_line(process: subprocess.Popen[str], timeout: float) -> str:
 
 @contextlib.contextmanager
 def plant_process(run_file: str | Path, *, idle_timeout: float = 10.0, spin: float = 0.0,
-                  priority: int | None = None, start_timeout: float = 60.0,
+                  priority: int | None = None, start_timeout: float = 120.0,
                   timeout: float = 10.0) -> Iterator[PlantProcess]:
     """``slidingmode hil plant RUN_FILE --listen 127.0.0.1:0`` in a child process.
 
@@ -59,7 +59,8 @@ def plant_process(run_file: str | Path, *, idle_timeout: float = 10.0, spin: flo
     idle_timeout, spin, priority : float, float, int or None
         The child's ``--idle-timeout``, ``--spin`` and ``--priority``.
     start_timeout : float
-        Seconds to wait for it to listen (it compiles the plant first).
+        Seconds to wait for it to listen (it imports and compiles the plant first: a
+        few seconds, a minute on a machine short of memory).
     timeout : float
         Seconds to wait, on leaving, for it to end by itself before killing it.
     """
@@ -67,8 +68,8 @@ def plant_process(run_file: str | Path, *, idle_timeout: float = 10.0, spin: flo
                "--listen", "127.0.0.1:0", "--idle-timeout", str(idle_timeout), "--spin", str(spin),
                *([] if priority is None else ["--priority", str(priority)])]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               text=True, env=env)
+    process = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True, env=env)
     plant = PlantProcess(("", 0), process)
     try:
         line = _first_line(process, start_timeout)
