@@ -18,7 +18,7 @@ import numpy as np
 import typer
 from rich.console import Console
 
-from slidingmode import commands
+from slidingmode import commands, interrupts
 from slidingmode._version import __version__
 from slidingmode.errors import BlockError, ConfigError, ParameterError
 
@@ -73,7 +73,7 @@ _shown: set[str] = set()
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the app, turning errors into messages and exit codes."""
     _shown.clear()
-    with warnings.catch_warnings(), np.errstate(all="ignore"):
+    with warnings.catch_warnings(), np.errstate(all="ignore"), interrupts.watching():
         warnings.showwarning = _warning
         warnings.simplefilter("ignore", RuntimeWarning)
         return _run(argv)

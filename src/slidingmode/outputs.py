@@ -6,7 +6,8 @@ are written into a staging folder inside ``--out`` (on the same file system,
 so a move is a rename) and moved onto their names at the end, with Ctrl-C
 held back and the folder locked against another publisher for those few
 renames. An error or Ctrl-C before then removes the staging folder and leaves
-the old set as it was (and no ``--out`` folder if there was none). Opening the
+the old set as it was (and no ``--out`` folder if there was none); so does a
+Ctrl-C that Python lost (:mod:`slidingmode.interrupts`). Opening the
 set creates ``--out`` and the staging folder: a folder that cannot be written
 is refused before anything runs.
 """
@@ -16,13 +17,12 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
-import signal
 import tempfile
-import threading
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 from types import TracebackType
 
+from slidingmode import interrupts
 from slidingmode.errors import ConfigError
 from slidingmode.pauses import pause
 
@@ -74,8 +74,9 @@ class OutputSet:
 
     def publish(self) -> list[Path]:
         """Move every written file onto its name in the folder; returns them."""
+        interrupts.check()
         names = sorted(p.name for p in self.staging.iterdir() if not p.name.startswith("."))
-        with _interrupts_held(), _locked(self.folder):
+        with interrupts.held(), _locked(self.folder):
             pause("publishing")
             for name in names:
                 os.replace(self.staging / name, self.folder / name)
@@ -94,25 +95,6 @@ class OutputSet:
             for folder in self.created if not self.published else ():
                 with contextlib.suppress(OSError):  # another process wrote into it: it stays
                     folder.rmdir()
-
-
-@contextlib.contextmanager
-def _interrupts_held() -> Iterator[None]:
-    """Hold SIGINT back while the body runs; raise KeyboardInterrupt after it if one came.
-
-    Only the main thread can set a signal handler; elsewhere the body runs as it is.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    received: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if received:
-        raise KeyboardInterrupt
 
 
 @contextlib.contextmanager

@@ -63,7 +63,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from slidingmode import registry
+from slidingmode import interrupts, registry
 from slidingmode._version import __version__
 from slidingmode.atomic import write_json, write_with
 from slidingmode.config import (
@@ -567,6 +567,7 @@ def run_sweep(sweep: Sweep, out: str | Path, *, scheduler: str | None = None,
     for index, table in results:
         write_with(_chunk_file(folder, index),
                    lambda tmp, table=table: table.to_parquet(tmp, index=False))
+        interrupts.check()  # a Ctrl-C lost in a finalizer: stop, the chunks so far kept
         finished += len(sweep.chunk(index))
         if progress is not None:
             progress(finished, n)

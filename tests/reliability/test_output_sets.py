@@ -182,3 +182,26 @@ def test_a_folder_under_an_owned_name_is_refused_before_anything_runs(tmp_path) 
     with pytest.raises(ConfigError, match=r"'figure.png' is a folder; it is left as it is"):
         OutputSet(tmp_path, ["figure.png"]).__enter__()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(STAGING_PREFIX)]
+
+
+class _Finalized:
+    """An object whose finalizer receives Ctrl-C: Python prints the KeyboardInterrupt as
+    'ignored' and goes on."""
+
+    def __del__(self) -> None:
+        signal.raise_signal(signal.SIGINT)
+        for _ in range(10_000):  # the handler runs here, inside the finalizer
+            pass
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+def test_a_ctrl_c_lost_in_a_finalizer_still_stops_the_publishing(tmp_path) -> None:
+    from slidingmode import interrupts
+
+    with interrupts.watching():
+        _Finalized()  # collected at once: the KeyboardInterrupt is lost
+        assert interrupts.requested()
+        with pytest.raises(KeyboardInterrupt), OutputSet(tmp_path, ["a.txt"]) as staged:
+            staged.path("a.txt").write_text("new")
+    assert list(tmp_path.iterdir()) == []
+    assert not interrupts.requested()

@@ -109,7 +109,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Reproduce the thesis's simulation studies: thesis vs ours, with figures."""
         import slidingmode  # noqa: F401 - importing the package fills the registry
-        from slidingmode import registry
+        from slidingmode import interrupts, registry
         from slidingmode.experiments.verdict import verdict
         from slidingmode.outputs import OutputSet
 
@@ -124,6 +124,7 @@ def register(app: typer.Typer) -> None:
                 console=Console(stderr=True), transient=True) as bar:
             task = bar.add_task("reproducing", total=len(chosen))
             for id_ in chosen:
+                interrupts.check()  # a Ctrl-C lost in a finalizer stops before the next
                 bar.update(task, description=f"reproducing {id_}")
                 outcome = run_experiment(id_, registry.get("experiment", id_)(),
                                          staged.staging, quick)

@@ -36,8 +36,10 @@ class DelayedProgress:
         self._task = None
 
     def __call__(self, done: int, total: int) -> None:
+        from slidingmode import interrupts
         from slidingmode.pauses import pause
 
+        interrupts.check()  # a Ctrl-C that Python lost in a finalizer stops the run here
         if done < total:
             pause("simulating")  # a test's Ctrl-C in the middle of the run
         if not self.enabled:
