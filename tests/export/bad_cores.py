@@ -75,3 +75,14 @@ def fast_core(t, s, p, st, info, u):
 def writes_its_parameters(t, s, p, st, info, u):
     p[0] = s[0]
     u[0] = -p[0]
+
+
+@compiled
+def widens_an_int(n):
+    n = n / 2
+    return n
+
+
+@compiled
+def calls_widens_an_int(t, s, p, st, info, u):
+    u[0] = widens_an_int(int(p[0]))

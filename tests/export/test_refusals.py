@@ -72,3 +72,9 @@ def test_a_core_that_writes_its_parameters_is_refused() -> None:
     with pytest.raises(BlockError, match=r"the controller's core \(.*bad_cores.py:\d+ "
                                          r".*writes_its_parameters\) writes its argument\(s\) p"):
         export_plan(plan, "test")
+
+
+def test_a_parameter_assigned_another_type_is_refused_naming_it() -> None:
+    with pytest.raises(UnsupportedCore, match=r"bad_cores.py:\d+: the int parameter n assigned "
+                                              r"a float in tests.export.bad_cores.widens_an_int"):
+        Translator().entry("controller", bad_cores.calls_widens_an_int, CONTROLLER)

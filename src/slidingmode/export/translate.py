@@ -229,10 +229,6 @@ class FunctionTranslator:
         if self.unknown is not None:
             self.refuse(self.unknown, f"the name `{ast.unparse(self.unknown)}` read before "
                                       "any assignment gives it a type")
-        for name, t in self.params.items():
-            if self.var_types[name] != t:
-                self.refuse(self.fdef, f"parameter {name} ({t}) assigned "
-                                   f"{self.var_types[name].named}")
         returns = VOID if self.returns == UNKNOWN else self.returns
         if returns != VOID and (self.bare_return is not None or not _ends(body)):
             self.refuse(self.bare_return or self.fdef,
@@ -253,6 +249,9 @@ class FunctionTranslator:
         new = ir.unify(old, t)
         if new is None:
             self.refuse(node, f"the variable {name} assigned both {old.named} and {t.named}")
+        if name in self.params and new != self.params[name]:
+            # its C parameter has the argument's type
+            self.refuse(node, f"the {self.params[name]} parameter {name} assigned {t.named}")
         if new != old:
             self.var_types[name] = new
             self.changed = True
