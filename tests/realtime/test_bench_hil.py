@@ -21,15 +21,15 @@ def test_the_run_file_is_table_5_1s_twlc_at_the_sampling_period() -> None:
 
 
 def test_a_short_bench_reports_timing_and_accuracy(tmp_path, capsys) -> None:
-    assert main(["bench-hil", "--te", "0.01", "--duration", "1.5", "--window", "1",
+    assert main(["bench-hil", "--te", "0.01", "--duration", "0.8", "--window", "0.5",
                  "--json", "--out", str(tmp_path)]) == 0
     (row,) = json.loads(capsys.readouterr().out)
-    assert row["Te"] == 0.01 and row["samples"] == 150 and row["plant"]["commands"] == 150
-    assert row["window"] == [0.5, 1.5]
+    assert row["Te"] == 0.01 and row["samples"] == 80 and row["plant"]["commands"] == 80
+    assert row["window"] == pytest.approx([0.3, 0.8])
     assert set(row["jitter_us"]) == {"p50", "p99", "max"}
     assert row["mean_abs_z1"]["simulate"] > 0.0
     assert (tmp_path / "bench_hil.json").exists() and (tmp_path / "timing_Te_0.01.png").exists()
-    assert "| 10 ms | 150 |" in format_rows([row])
+    assert "| 10 ms | 80 |" in format_rows([row])
 
 
 @pytest.mark.parametrize(("args", "message"), [

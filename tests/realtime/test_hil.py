@@ -90,10 +90,14 @@ def test_the_controller_against_the_plant_process_writes_simulates_outputs(
 
 
 def test_the_plant_server_ends_by_itself_when_idle(run_file) -> None:
-    with plant_process(run_file, idle_timeout=0.5) as plant:
-        pass
-    assert plant.returncode == 0
-    assert "stopped (no packet for 0.5 s): no command" in "".join(plant.output)
+    server = PlantServer(build(load_config(run_file)), ("127.0.0.1", 0), idle_timeout=0.3)
+    started = time.monotonic()
+    try:
+        assert server.serve() == "idle"
+    finally:
+        server.close()
+    assert 0.3 <= time.monotonic() - started < 5.0
+    assert server.report()["commands"] == 0
 
 
 @pytest.mark.parametrize(("args", "message"), [
