@@ -105,6 +105,9 @@ class DigitalController:
         self._sliding = core_of(type(self.scheme), "sliding_core")
         self._ctrl = core_of(type(controller), "core")
         self._actuate = core_of(type(self.scheme), "actuate_core")
+        # the arrays as bound to this loop (a scheme's bind packs its params)
+        self._params = (self.estimator.params, self.reference.params, self.scheme.params,
+                        controller.params)
         # a fresh estimator's state is zeros until reset_core fills it from y0
         self._est_state = np.zeros_like(self.estimator.state)
         self._scheme_state = _initial(self.scheme)
@@ -168,15 +171,15 @@ class DigitalController:
                              f"({', '.join(self.names['y'])})")
         self.y[:] = values
         t = float(t)
-        est, scheme, ctrl = self.estimator, self.scheme, self.controller
+        ep, rp, sp, cp = self._params
         if self._first:
-            self._est_reset(self.y, est.params, self._est_state)
+            self._est_reset(self.y, ep, self._est_state)
             self._first = False
-        self._est(t, self.y, est.params, self._est_state, self.z)
-        self._ref(t, self.reference.params, self.r)
-        self._sliding(t, self.z, self.r, scheme.params, self._scheme_state, self.s)
-        self._ctrl(t, self.s, ctrl.params, self._ctrl_state, self.info_array, self.u)
-        self._actuate(t, self.z, self.r, self.u, scheme.params, self._scheme_state, self.w)
+        self._est(t, self.y, ep, self._est_state, self.z)
+        self._ref(t, rp, self.r)
+        self._sliding(t, self.z, self.r, sp, self._scheme_state, self.s)
+        self._ctrl(t, self.s, cp, self._ctrl_state, self.info_array, self.u)
+        self._actuate(t, self.z, self.r, self.u, sp, self._scheme_state, self.w)
         return self.w.copy()
 
     @property
