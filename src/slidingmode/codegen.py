@@ -25,9 +25,11 @@ import functools
 import hashlib
 import inspect
 import os
+import shutil
 import stat
 import sys
 import threading
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
@@ -46,6 +48,11 @@ PREFIX = "_slidingmode_"
 # held while a module is written and executed; re-entrant because executing a
 # generated module may import another one
 _LOCK = threading.RLock()
+
+#: below this much free space in the cache folder the loops compile without the disk
+#: cache: numba raises, and the run fails, when it cannot save a compiled loop (about
+#: 0.3 MB each)
+MIN_FREE_BYTES = 16 * 2**20
 
 
 def cache_dir() -> Path:
@@ -156,7 +163,8 @@ def generated_module(prefix: str, key: str, embedded: tuple[Any, ...],
         void numba's cache).
 
     Returns None when an embedded function has no source file or the cache folder
-    cannot be written: the caller then compiles without the disk cache. Raises
+    cannot be written or is nearly full (:data:`MIN_FREE_BYTES`, with a warning):
+    the caller then compiles without the disk cache. Raises
     :class:`~slidingmode.errors.ConfigError` for a folder others can write to
     (:func:`prepare_folder`).
     """
@@ -172,6 +180,11 @@ def generated_module(prefix: str, key: str, embedded: tuple[Any, ...],
         text = source().encode()
         try:
             prepare_folder(folder)
+            free = shutil.disk_usage(folder).free
+            if free < MIN_FREE_BYTES:
+                warnings.warn(f"cache folder {folder} has {free / 2**20:.1f} MB free: the loop "
+                              "is compiled for this process only", stacklevel=3)
+                return None
             _publish(path, text)
         except OSError:
             return None

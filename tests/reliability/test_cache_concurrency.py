@@ -139,3 +139,12 @@ def test_four_threads_in_two_processes_on_an_empty_cache(tmp_path) -> None:
     assert len(outputs) == 8 and len(set(outputs)) == 1, outputs  # one result, bit for bit
     assert len(list((tmp_path / "loops").glob(f"{codegen.PREFIX}loop_*.py"))) == 1
     assert not list((tmp_path / "loops").glob(".*.tmp"))
+
+
+def test_a_nearly_full_cache_folder_is_not_used(tmp_path, monkeypatch) -> None:
+    monkeypatch.setenv("SLIDINGMODE_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(codegen, "MIN_FREE_BYTES", 2**62)  # more than any disk has
+    with pytest.warns(UserWarning, match=rf"cache folder {tmp_path} has .* MB free: the loop "
+                                         "is compiled for this process only"):
+        assert _generate(f"full {tmp_path}") is None  # the caller compiles in memory
+    assert list(tmp_path.glob("*.py")) == []
