@@ -205,3 +205,17 @@ def test_a_ctrl_c_lost_in_a_finalizer_still_stops_the_publishing(tmp_path) -> No
             staged.path("a.txt").write_text("new")
     assert list(tmp_path.iterdir()) == []
     assert not interrupts.requested()
+
+
+def test_reproduce_replaces_its_own_files_and_no_other(tmp_path, capsys) -> None:
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    (out / "fig_5_1.png").write_bytes(b"an earlier run's figure")
+    (out / "results.json").write_text("{}")
+    assert main(["reproduce", "fig_1_4", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["fig_1_4.png", "fig_5_1.png", "notes.txt",
+                                                     "results.json", "summary.md"]
+    assert (out / "notes.txt").read_text() == "mine"
+    assert (out / "fig_5_1.png").read_bytes() == b"an earlier run's figure"
+    assert set(json.loads((out / "results.json").read_text())) == {"fig_1_4"}
