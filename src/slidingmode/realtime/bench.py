@@ -61,9 +61,13 @@ def bench_one(Te: float, duration: float, window: float, spin: float, priority: 
     ``priority`` apply to both processes."""
     path = folder / f"table_5_1_twlc_Te_{Te:g}.toml"
     path.write_text(run_file(Te, duration), encoding="utf-8")
-    with plant_process(path, idle_timeout=30.0, spin=spin, priority=priority) as plant:
-        run = control(build(load_config(path)), plant.address, duration, spin=spin,
-                      priority=priority)
+    try:
+        with plant_process(path, idle_timeout=30.0, spin=spin, priority=priority) as plant:
+            run = control(build(load_config(path)), plant.address, duration, spin=spin,
+                          priority=priority)
+    except TimeoutError as exc:  # say what the plant said, if it ended
+        raise TimeoutError(f"{exc}; the plant server (exit {plant.returncode}) printed: "
+                           f"{''.join(plant.output)}") from None
     if plant.returncode != 0:
         raise RuntimeError(f"the plant server ended with {plant.returncode}: "
                            f"{''.join(plant.output)}")
