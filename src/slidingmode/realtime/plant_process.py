@@ -1,7 +1,7 @@
 """plant_process(): ``slidingmode hil plant`` in a child process, for the bench and the tests.
 
-The child listens on a free loopback port and says which on its first line
-of output; the context manager waits for that line, yields the address and,
+The child listens on a free loopback port and says which in a line of its
+output; the context manager waits for that line, yields the address and,
 on leaving, waits for the child to end by itself (it ends on the STOP packet
 or its idle timeout) and ends it only if it has not within ``timeout``.
 """
@@ -13,6 +13,7 @@ import os
 import selectors
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,14 +37,22 @@ class PlantProcess:
         return self.process.returncode
 
 
-def _first_line(process: subprocess.Popen[str], timeout: float) -> str:
-    """The child's first line of output, or RuntimeError after ``timeout`` seconds."""
-    assert process.stdout is not None
+def _wait_listening(plant: PlantProcess, timeout: float) -> str:
+    """The child's line that says where it listens; the lines before it (warnings) join
+    ``plant.output``. RuntimeError after ``timeout`` seconds or at the end of its output."""
+    stdout = plant.process.stdout
+    assert stdout is not None
+    until = time.monotonic() + timeout
     with selectors.DefaultSelector() as selector:
-        selector.register(process.stdout, selectors.EVENT_READ)
-        if not selector.select(timeout):
-            raise RuntimeError(f"the plant server printed nothing within {timeout:g} s")
-    return process.stdout.readline()
+        selector.register(stdout, selectors.EVENT_READ)
+        while True:
+            if not selector.select(max(0.0, until - time.monotonic())):
+                raise RuntimeError(f"the plant server did not listen within {timeout:g} s: "
+                                   f"{''.join(plant.output)}")
+            line = stdout.readline()
+            if line.startswith(LISTENING) or not line:
+                return line
+            plant.output.append(line)
 
 
 @contextlib.contextmanager
@@ -72,11 +81,10 @@ def plant_process(run_file: str | Path, *, idle_timeout: float = 10.0, spin: flo
                                stderr=subprocess.STDOUT, text=True, env=env)
     plant = PlantProcess(("", 0), process)
     try:
-        line = _first_line(process, start_timeout)
+        line = _wait_listening(plant, start_timeout)
+        if not line:
+            raise RuntimeError(f"the plant server did not start: {''.join(plant.output)}")
         plant.output.append(line)
-        if not line.startswith(LISTENING):
-            rest = process.communicate(timeout=timeout)[0]
-            raise RuntimeError(f"the plant server did not start: {line}{rest}")
         plant.address = parse_address("plant", line[len(LISTENING):].strip())
         yield plant
     finally:
