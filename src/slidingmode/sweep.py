@@ -87,6 +87,8 @@ META_DIGEST = b"slidingmode.sweep_digest"
 DISTRIBUTIONS = ("uniform", "loguniform", "integers", "choice")
 #: sweeps of at most this many points are validated point by point before they run
 VALIDATE_ALL = 10_000
+#: seconds to wait for a Dask scheduler to answer
+CONNECT_TIMEOUT = 10.0
 #: the schemes of a Dask scheduler's address that reach another process
 SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
 _ADDRESS = re.compile(r"^(?:(?P<scheme>[A-Za-z][\w+.-]*)://)?(?P<host>\[[^]]*\]|[^:/\s]+)"
@@ -512,7 +514,7 @@ def _cluster(sweep: Sweep, pending: Sequence[int], scheduler: str,
         raise ConfigError("--scheduler needs dask.distributed: pip install "
                           "'slidingmode[cluster]'") from None
     try:
-        client = Client(check_scheduler(scheduler), timeout=10)
+        client = Client(check_scheduler(scheduler), timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise ConfigError(f"--scheduler={scheduler!r}: cannot reach the scheduler ({exc})"
                           ) from None

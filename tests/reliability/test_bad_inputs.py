@@ -258,10 +258,13 @@ def test_a_bad_scheduler_address_is_named_before_the_sweep(address, expected, tm
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.toml", "sweep.toml"]
 
 
-def test_an_unreachable_scheduler_is_bad_input(tmp_path, capsys) -> None:
+def test_an_unreachable_scheduler_is_bad_input(tmp_path, capsys, monkeypatch) -> None:
     import socket
 
+    from slidingmode import sweep
+
     pytest.importorskip("distributed")
+    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT", 1.0)
     with socket.socket() as s:  # a free port that nothing listens on
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]

@@ -26,8 +26,8 @@ from tests.test_cli import RUN
 SET = ["figure.png", "metrics.json", "trajectory.json", "trajectory.parquet"]
 
 
-def write_run(folder: Path, K_m: float, t_final: float = 400.0, name: str = "run.toml") -> Path:
-    """A twisting run; 400 s at Te = 0.01 are two of the engine's chunks (20 ms of loop)."""
+def write_run(folder: Path, K_m: float, t_final: float = 3.0, name: str = "run.toml") -> Path:
+    """The twisting run of the CLI tests, with gain ``K_m`` and duration ``t_final``."""
     path = folder / name
     path.write_text(RUN.format(K_m=K_m).replace("t_final = 3.0", f"t_final = {t_final}"))
     return path
@@ -89,7 +89,8 @@ def interrupt_at(phase: str, run: Path, out: Path, seconds: float = 60.0,
 def old_set(tmp_path_factory):
     folder = tmp_path_factory.mktemp("outputs")
     out = folder / "out"
-    assert main(["simulate", str(write_run(folder, 15.0)), "--out", str(out), "--quiet"]) == 0
+    assert main(["simulate", str(write_run(folder, 15.0)), "--out", str(out),
+                 "--quiet"]) == 0
     assert_one_run(out, 15.0)
     return folder, contents(out)
 
@@ -98,7 +99,9 @@ def old_set(tmp_path_factory):
 def test_ctrl_c_before_publishing_leaves_the_old_set(old_set, phase, tmp_path) -> None:
     _, before = old_set
     out = copy_set(before, tmp_path / "out")
-    proc = interrupt_at(phase, write_run(tmp_path, 20.0), out)
+    # a 400 s run is two of the engine's chunks: Ctrl-C lands between them
+    run = write_run(tmp_path, 20.0, t_final=400.0 if phase == "simulating" else 3.0)
+    proc = interrupt_at(phase, run, out)
     assert proc.returncode == 130, proc.stderr
     assert proc.stderr.splitlines()[-1] == "interrupted"
     assert "Traceback" not in proc.stderr
@@ -119,7 +122,7 @@ def test_files_of_others_stay_and_the_other_format_is_replaced(old_set, tmp_path
     out = copy_set(before, tmp_path / "out")
     (out / "notes.txt").write_text("mine")
     (out / "trajectory_partial.csv.bak").write_text("mine too")
-    run = write_run(tmp_path, 20.0, t_final=3.0)
+    run = write_run(tmp_path, 20.0)
     assert main(["simulate", str(run), "--out", str(out), "--quiet", "--format", "csv"]) == 0
     assert sorted(p.name for p in out.iterdir()) == [
         "figure.png", "metrics.json", "notes.txt", "trajectory.csv", "trajectory.json",
@@ -130,7 +133,7 @@ def test_files_of_others_stay_and_the_other_format_is_replaced(old_set, tmp_path
 def test_the_files_have_the_mode_of_the_users_umask(tmp_path) -> None:
     old = os.umask(0o027)
     try:
-        assert main(["simulate", str(write_run(tmp_path, 15.0, t_final=3.0)), "--out",
+        assert main(["simulate", str(write_run(tmp_path, 15.0)), "--out",
                      str(tmp_path / "out"), "--quiet"]) == 0
     finally:
         os.umask(old)
@@ -141,7 +144,7 @@ def test_the_files_have_the_mode_of_the_users_umask(tmp_path) -> None:
 def test_two_runs_into_one_folder_at_once_leave_one_whole_set(tmp_path) -> None:
     out = tmp_path / "out"
     procs = [subprocess.Popen([sys.executable, "-m", "slidingmode", "simulate",
-                               str(write_run(tmp_path, k, 3.0, f"run{k:g}.toml")), "--out",
+                               str(write_run(tmp_path, k, name=f"run{k:g}.toml")), "--out",
                                str(out), "--quiet"], stdout=subprocess.DEVNULL,
                               stderr=subprocess.PIPE, text=True) for k in (15.0, 20.0)]
     try:
@@ -157,7 +160,7 @@ def test_two_runs_into_one_folder_at_once_leave_one_whole_set(tmp_path) -> None:
 
 def test_a_diverged_run_publishes_its_partial_set(tmp_path, capsys) -> None:
     out = tmp_path / "out"
-    run = write_run(tmp_path, 15.0, t_final=3.0)
+    run = write_run(tmp_path, 15.0)
     assert main(["simulate", str(run), "--out", str(out), "--quiet"]) == 0
     run.write_text(run.read_text().replace('[plant]', '[limits]\nz1 = 1.0\n[plant]'))
     assert main(["simulate", str(run), "--out", str(out), "--quiet"]) == 1
