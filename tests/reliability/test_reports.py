@@ -159,5 +159,7 @@ def test_reproduce_ends_with_the_verdict(tmp_path, capsys) -> None:
     assert main(["reproduce", "table_7_2", "--quick", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out.splitlines()
     verdict_line = next(i for i, line in enumerate(out) if line.startswith("verdict,"))
+    assert out[verdict_line - 1].startswith("--quick: shortened runs;")
     assert re.match(r"verdict, Chapters 1-8: \d+ of 12 values within 1.5x", out[verdict_line])
-    assert "```\nverdict, Chapters 1-8:" in (tmp_path / "summary.md").read_text()
+    summary = (tmp_path / "summary.md").read_text()
+    assert "```\n--quick: shortened runs;" in summary and out[verdict_line] in summary

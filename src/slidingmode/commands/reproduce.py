@@ -134,17 +134,20 @@ def register(app: typer.Typer) -> None:
                     bar.console.print()  # keep the table clear of the bar
                     print_outcome(console, outcome)
                 bar.advance(task)
-            judged = verdict(outcomes)
+            judged = verdict(outcomes).lines()
+            if quick:
+                judged.insert(0, "--quick: shortened runs; docs/reproduction.md explains the "
+                                 "deviations of the full runs")
             payload = {oc.id: oc.as_dict() for oc in outcomes}
             write_json(staged.path("results.json"), payload)
-            write_text(staged.path("summary.md"), markdown(outcomes, judged.lines()))
+            write_text(staged.path("summary.md"), markdown(outcomes, judged))
         if as_json:
             typer.echo(json.dumps(payload, indent=1))
         else:
             total = sum(oc.seconds for oc in outcomes)
             console.print(f"{len(outcomes)} experiment(s) in {total:.1f} s; wrote "
                           f"{out}/results.json, {out}/summary.md and the figures")
-        for line in judged.lines():
+        for line in judged:
             console.print(line, markup=False, highlight=False, soft_wrap=True)
         failed = [oc.id for oc in outcomes if oc.error is not None]
         if failed:  # exit 1, after every other experiment has been run and written
