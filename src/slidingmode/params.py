@@ -107,6 +107,8 @@ def _matrix(name: str, rows: Any) -> tuple[tuple[float, ...], ...]:
     out = tuple(reals(f"{name}[{i}]", row) for i, row in enumerate(_rows(name, rows)))
     if len({len(r) for r in out}) > 1:
         raise ParameterError(f"{name}={rows!r} must have rows of equal length")
+    if not out or not out[0]:
+        raise ParameterError(f"{name}={rows!r} must have at least one row of numbers")
     return out
 
 

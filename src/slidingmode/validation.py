@@ -64,7 +64,9 @@ def greater(name: str, value: float, bound: float, why: str = "") -> float:
 
 def integer(name: str, value: object, minimum: int | None = None) -> int:
     """Return ``value`` as an int (rejecting 2.5, True, ...), at least ``minimum``."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or int(value) != value:
+    # int() of nan or inf raises ValueError or OverflowError: refuse them first
+    if (isinstance(value, bool) or not isinstance(value, int | float)
+            or (isinstance(value, float) and not math.isfinite(value)) or int(value) != value):
         raise ParameterError(f"{name}={shown(value)} must be a whole number")
     v = int(value)
     if minimum is not None and v < minimum:

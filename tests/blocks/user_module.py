@@ -23,6 +23,21 @@ from slidingmode.plants.base import Plant
 """
 
 
+#: a controller that keeps memory outside its state (a module global): not deterministic
+HIDDEN_MEMORY = """
+CALLS = [0.0]
+
+
+def counting(t, s, p, st, info, u):
+    CALLS[0] += 1.0
+    u[0] = -s[0] * CALLS[0]
+
+
+class Counting(Controller):
+    core = staticmethod(counting)
+"""
+
+
 def user_module(folder: Path, body: str) -> ModuleType:
     """Import ``body`` (after the common imports) as a fresh module file in ``folder``."""
     name = f"user_blocks_{next(_COUNTER)}_{folder.name}".replace("-", "_")

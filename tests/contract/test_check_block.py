@@ -117,20 +117,9 @@ def test_a_scheme_needs_its_loop_and_a_plant_its_dimension() -> None:
 
 
 def test_hidden_memory_outside_the_state_is_caught(tmp_path) -> None:
-    from tests.blocks.user_module import user_module
+    from tests.blocks.user_module import HIDDEN_MEMORY, user_module
 
-    mod = user_module(tmp_path, """
-CALLS = [0.0]
-
-
-def counting(t, s, p, st, info, u):
-    CALLS[0] += 1.0
-    u[0] = -s[0] * CALLS[0]
-
-
-class Counting(Controller):
-    core = staticmethod(counting)
-""")
+    mod = user_module(tmp_path, HIDDEN_MEMORY)
     with pytest.raises(BlockError, match=r"Counting.core is not deterministic"):
         check_block(mod.Counting(Te=TE), draws=3)
 

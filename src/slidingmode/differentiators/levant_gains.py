@@ -102,7 +102,11 @@ def recursive_gains(order: int, gains: str | Sequence[float] = DEFAULT_GAIN_SET)
 
 
 def _positive_gains(name: str, values: Sequence[float]) -> np.ndarray:
-    arr = np.atleast_1d(np.asarray(values, dtype=np.float64))
+    try:
+        arr = np.atleast_1d(np.asarray(values, dtype=np.float64))
+    except (TypeError, ValueError):  # a mapping, a ragged list, text
+        raise ParameterError(f"{name}={values!r} must be a list of gains or the name of a "
+                             f"published set ({', '.join(map(repr, GAIN_SETS))})") from None
     if arr.ndim != 1 or arr.size < 2:
         raise ParameterError(f"{name}={list(np.ravel(arr))!r} must hold at least 2 gains")
     for i, v in enumerate(arr):

@@ -38,6 +38,7 @@ params layout (``ServoValveFlow.params``):
 
 from __future__ import annotations
 
+import inspect
 import math
 
 from slidingmode import validation
@@ -181,6 +182,11 @@ def flow_from(value: ServoValveFlow | dict[str, float] | None, name: str) -> Ser
     if isinstance(value, ServoValveFlow):
         return value
     if isinstance(value, dict):
+        known = inspect.signature(ServoValveFlow).parameters
+        unknown = sorted(set(value) - set(known))
+        if unknown:
+            raise ParameterError(f"{name} has no parameter {', '.join(map(repr, unknown))}; "
+                                 f"ServoValveFlow accepts {', '.join(known)}")
         return ServoValveFlow(**value)
     raise ParameterError(f"{name}={value!r} must be a ServoValveFlow or its keyword arguments")
 
