@@ -139,3 +139,19 @@ def test_the_cli_streams_a_run_above_its_budget_and_writes_every_file(tmp_path,
     ma, mb = (json.loads((outputs[n] / "metrics.json").read_text())
               for n in ("memory", "streamed"))
     assert ma["samples"] == mb["samples"] and ma["convergence"] == mb["convergence"]
+
+
+def test_the_soak_measures_each_series_in_a_new_process(tmp_path) -> None:
+    from slidingmode.cli import main
+
+    out = tmp_path / "soak"
+    assert main(["soak", "--steps", "1e4", "--out", str(out)]) == 0
+    report = json.loads((out / "soak.json").read_text())
+    points = {p["series"]: p for p in report["points"]}
+    assert points["every 1000th sample"]["rows"] == 1 and not points[
+        "every 1000th sample"]["streamed"]
+    assert points["every sample, streamed"]["rows"] == 1000
+    assert points["every sample, streamed"]["streamed"]
+    assert all(0 < p["import_peak_mb"] <= p["peak_mb"] for p in report["points"])
+    assert (out / "soak.png").stat().st_size > 10_000 and not (out / "spool").exists()
+    assert main(["soak", "--steps", "lots", "--out", str(out)]) == 2

@@ -35,8 +35,13 @@ def same_bits(a: pd.DataFrame, b: pd.DataFrame) -> bool:
             and bool((a.to_numpy().view(np.int64) == b.to_numpy().view(np.int64)).all()))
 
 
-def spooled() -> set[Path]:
-    return set(Path(tempfile.gettempdir()).glob("slidingmode-*.parquet"))
+@pytest.fixture
+def spool(tmp_path, monkeypatch) -> Path:
+    """A temporary folder of this test's own (other tests stream at the same time)."""
+    folder = tmp_path / "spool"
+    folder.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(folder))
+    return folder
 
 
 @pytest.fixture(scope="module")
@@ -44,12 +49,16 @@ def in_memory():
     return twisting(record_steps=7)
 
 
-@pytest.mark.parametrize(("chunk", "group_bytes"), [(1 << 15, 1 << 23), (1000, 4096)])
+@pytest.mark.parametrize(("chunk", "budget", "groups"), [
+    (1 << 15, 1, 4),  # a tiny budget: a buffer of one chunk, 32768 rows a group
+    (1000, 1, 100),
+    (1 << 15, None, 1),  # streamed because asked for: 32 MB groups hold the whole run
+])
 def test_a_streamed_million_step_run_equals_the_run_in_memory_bit_for_bit(
-        in_memory, monkeypatch, chunk, group_bytes) -> None:
+        in_memory, monkeypatch, tmp_path, chunk, budget, groups) -> None:
     monkeypatch.setattr(engine, "CHUNK_SAMPLES", chunk)
-    monkeypatch.setattr(recording, "ROW_GROUP_BYTES", group_bytes)
-    streamed = twisting(record_steps=7, memory_budget=1)
+    streamed = twisting(record_steps=7, memory_budget=budget,
+                        stream_to=None if budget else tmp_path / "run.parquet")
     assert type(in_memory).__name__ == "SimResult" and isinstance(streamed, StreamedResult)
     assert same_bits(in_memory.to_dataframe(), streamed.to_dataframe())
     assert same_bits(in_memory.steps_dataframe(), streamed.steps_dataframe())
@@ -58,9 +67,7 @@ def test_a_streamed_million_step_run_equals_the_run_in_memory_bit_for_bit(
     assert streamed.n_rows == in_memory.n_rows == 100_000
     assert streamed.time_span() == in_memory.time_span()
     assert in_memory.x_final.tobytes() == streamed.x_final.tobytes()
-    groups = pq.ParquetFile(streamed.file).metadata.num_row_groups
-    # 8 MB groups hold whole chunks of 32768 rows; 4 kB ones a chunk of 1000 each
-    assert groups == (3 if group_bytes > 1 << 20 else 100)
+    assert pq.ParquetFile(streamed.file).metadata.num_row_groups == groups
 
 
 def test_decimated_streams_and_the_python_path_give_the_same_bits(monkeypatch) -> None:
@@ -132,31 +139,33 @@ def test_a_streamed_run_holds_a_buffer_not_its_recording(monkeypatch) -> None:
     assert in_memory > 13e6 and streamed < 4e6, peaks
 
 
-def test_stream_to_writes_the_named_file_and_an_interrupted_run_leaves_none(tmp_path) -> None:
-    target = tmp_path / "run.parquet"
+def test_stream_to_writes_the_named_file_and_an_interrupted_run_leaves_none(
+        tmp_path, spool) -> None:
+    out = tmp_path / "out"
+    target = out / "run.parquet"
     res = twisting(t_final=2.0, stream_to=target, record_steps=10)
     assert res.file == target and not res.owned
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.parquet", "run.steps.parquet"]
-    before = spooled()
+    assert sorted(p.name for p in out.iterdir()) == ["run.parquet", "run.steps.parquet"]
 
     def interrupt(done: int, total: int) -> None:
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        twisting(t_final=1000.0, stream_to=tmp_path / "other.parquet", progress=interrupt)
+        twisting(t_final=1000.0, stream_to=out / "other.parquet", progress=interrupt)
     with pytest.raises(KeyboardInterrupt):
         twisting(t_final=1000.0, memory_budget=1, progress=interrupt)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.parquet", "run.steps.parquet"]
-    assert spooled() == before
+    assert sorted(p.name for p in out.iterdir()) == ["run.parquet", "run.steps.parquet"]
+    assert list(spool.iterdir()) == []
 
 
-def test_save_moves_a_spooled_recording_and_its_sidecar_rebuilds_the_run(tmp_path) -> None:
+def test_save_moves_a_spooled_recording_and_its_sidecar_rebuilds_the_run(
+        tmp_path, spool) -> None:
     res = twisting(t_final=3.0, memory_budget=1, record_steps=5)
-    spool = res.file
-    assert res.owned and spool.parent == Path(tempfile.gettempdir())
+    spooled = res.file
+    assert res.owned and spooled.parent == spool
     saved = res.save(tmp_path / "out" / "trajectory.parquet")
-    assert not spool.exists() and res.file == saved and not res.owned
-    assert steps_path(saved).exists() and not steps_path(spool).exists()
+    assert not spooled.exists() and res.file == saved and not res.owned
+    assert steps_path(saved).exists() and list(spool.iterdir()) == []
     df, meta = load(saved)
     again = twisting(t_final=3.0)
     assert same_bits(df, again.to_dataframe())

@@ -27,7 +27,8 @@ from slidingmode.schemes.base import LinearScheme, Scheme
 from slidingmode.sim import kernel, provenance
 from slidingmode.sim.integrators import INTEGRATORS, Integrator
 from slidingmode.sim.noise import Noise, quantize
-from slidingmode.sim.recording import Recording, StreamRecording, needs_stream
+from slidingmode.sim.recording import Recording, StreamRecording, recording_bytes
+from slidingmode.sim.recording import memory_budget as recording_budget
 from slidingmode.sim.result import SimResult
 
 METHODS = INTEGRATORS
@@ -390,12 +391,13 @@ def simulate(
         seed=seed, method=method, decimate=decimate, record_steps=record_steps,
         limits=provenance.finite_limits(plant.state_names, loop.limits))
     code = provenance.code_digests(blocks.values())
-    streamed = stream_to is not None or needs_stream(loop, decimate, record_steps,
-                                                     memory_budget)
+    budget = recording_budget(memory_budget)
+    streamed = (stream_to is not None
+                or recording_bytes(loop, decimate, record_steps) > budget)
     controller.reset()
     loop.scheme.reset()
     recording = (StreamRecording(loop, decimate, record_steps,
-                                 min(loop.n_samples, CHUNK_SAMPLES), stream_to)
+                                 min(loop.n_samples, CHUNK_SAMPLES), stream_to, budget)
                  if streamed else Recording(loop, decimate, record_steps))
     ws = Workspace(loop, loop.estimator.state, loop.scheme.state, controller.state,
                    recording=recording)

@@ -4,11 +4,14 @@
 the first step (:func:`recording_bytes`). Within the memory budget
 (:func:`memory_budget`) the samples go to arrays that the result holds
 (:class:`Recording`); above it, or when a file is asked for, they go to a
-buffer of about :data:`ROW_GROUP_BYTES` that is written to a Parquet file as
-one row group whenever the next chunk of samples might not fit
-(:class:`StreamRecording`). Memory then stays that of the buffer, whatever the
-run's length. The kernel writes either through the row offsets of
-:class:`slidingmode.sim.kernel.Records`, so both hold the same bits.
+buffer of whole chunks of samples, up to :data:`ROW_GROUP_BYTES` (and half the
+budget), that is written to a Parquet file as one row group whenever the next
+chunk might not fit (:class:`StreamRecording`). Memory then stays that of the
+buffer and its copy for the writer, plus the file's footer (about 14 kB per
+row group, which the writer keeps until it closes the file: 6 MB for 1e8
+samples of loop (a)), whatever the run's length. The kernel writes either
+through the row offsets of :class:`slidingmode.sim.kernel.Records`, so both
+hold the same bits.
 """
 
 from __future__ import annotations
@@ -38,8 +41,9 @@ if TYPE_CHECKING:
 BUDGET_ENV = "SLIDINGMODE_MEMORY_BUDGET"
 #: share of the available memory a recording may take by default
 BUDGET_FRACTION = 0.25
-#: size of one row group of a streamed recording
-ROW_GROUP_BYTES = 1 << 23
+#: the most bytes of one row group of a streamed recording: fewer, larger groups keep
+#: the footer small (the writer holds 14 kB a group until it closes the file)
+ROW_GROUP_BYTES = 1 << 25
 #: Parquet options of a streamed recording: dictionary encoding of float columns
 #: took five times as long to write as the samples took to compute
 WRITER_OPTIONS: dict[str, Any] = {"use_dictionary": False, "compression": "snappy"}
@@ -214,6 +218,12 @@ class Recording:
             step_x=self.st_x[:steps] if self.record_steps else None, **fields)
 
 
+def _buffer_rows(total: int, per_chunk: int, row_bytes: int, size: int) -> int:
+    """Rows of a stream buffer: whole chunks within ``size`` bytes (one at least),
+    and no more than the run records."""
+    return min(total, per_chunk * max(1, size // (per_chunk * row_bytes)))
+
+
 def spool_path() -> Path:
     """A new path in the temporary folder (``$TMPDIR``) for a recording no one named."""
     name = f"slidingmode-{os.getpid()}-{secrets.token_hex(6)}.parquet"
@@ -237,22 +247,26 @@ class StreamRecording(Recording):
         The most samples the kernel runs between two :meth:`reserve` calls.
     target : path, optional
         The Parquet file to write.
+    budget : int, optional
+        The memory budget (bytes): the buffer takes at most half of it (and at
+        least one chunk of samples).
     """
 
     def __init__(self, loop: Loop, decimate: int, record_steps: int, chunk: int,
-                 target: str | os.PathLike[str] | None = None) -> None:
+                 target: str | os.PathLike[str] | None = None,
+                 budget: int | None = None) -> None:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
         width = sum(sample_widths(loop).values())
-        # room for one chunk's rows after a flush, and for a row group of a useful size
+        # room for whole chunks of rows: a chunk always fits after a flush
         self.chunk_rows = (chunk + decimate - 1) // decimate + 1
         self.chunk_steps = chunk * loop.m_sub // record_steps + 2 if record_steps else 1
         n_rows, n_steps = recorded_rows(loop, decimate, record_steps)
-        rows = min(n_rows, max(self.chunk_rows, ROW_GROUP_BYTES // (8 * width)))
-        step_rows = min(n_steps, max(self.chunk_steps,
-                                     ROW_GROUP_BYTES // (8 * (1 + loop.size("x")))))
-        super().__init__(loop, decimate, record_steps, rows, step_rows)
+        size = ROW_GROUP_BYTES if budget is None else min(ROW_GROUP_BYTES, budget // 2)
+        super().__init__(loop, decimate, record_steps,
+                         _buffer_rows(n_rows, self.chunk_rows, 8 * width, size),
+                         _buffer_rows(n_steps, self.chunk_steps, 8 * (1 + loop.size("x")), size))
         self.owned = target is None
         self.file = Path(spool_path() if target is None else target)
         self.steps_file = steps_path(self.file) if record_steps else None
@@ -329,10 +343,3 @@ class StreamRecording(Recording):
             file=self.file, steps_file=self.steps_file, n_rows=rows, t_last=self.t_last,
             names={g: tuple(v) for g, v in names.items() if g != "info"},
             info_names=tuple(names["info"]), owned=self.owned, **fields)
-
-
-def needs_stream(loop: Loop, decimate: int, record_steps: int,
-                 budget: int | float | str | None) -> bool:
-    """Whether a run's recording exceeds the memory budget (see :func:`memory_budget`)."""
-    return recording_bytes(loop, decimate, record_steps) > memory_budget(budget)
-
