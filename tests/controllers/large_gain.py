@@ -16,8 +16,9 @@ import pytest
 from slidingmode.controllers.base import Controller
 from slidingmode.controllers.tuning import Bounds
 
-#: the bounds of the issue's gap: b_M = 3 b_m, so that reading one for the other shows
-WIDE_BOUNDS = Bounds(a_M=5.0, b_m=1.0, b_M=3.0)
+#: b_M = 3 b_m, so that reading one for the other shows, and b_m != 1, so that a lost
+#: factor b_m shows
+WIDE_BOUNDS = Bounds(a_M=5.0, b_m=0.5, b_M=1.5)
 #: sign changes after long and short intervals: several large-gain samples planned, a large
 #: gain cut short by the next sign change, and intervals of fewer samples than beta = 3.1
 SIGNS = [1.0] * 400 + [-1.0] * 100 + [1.0] * 3 + [-1.0] * 3 + [1.0] * 60 + [-1.0] * 300 + [

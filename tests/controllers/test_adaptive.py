@@ -147,9 +147,9 @@ def test_adaptive_twisting_like_large_gain_with_b_M_above_b_m():
     """(7.18)-(7.24) with b_M = 3 b_m: tau_i planned with K_m^i and the bounds in their
     places of (3.6), reported as a duration ``tau = n Te``."""
     ctrl = AdaptiveTwistingLike(Te=0.01, K_m0=20.0, gamma=6.0, Gamma=100.0, beta=3.1,
-                                epsilon=10.0, K_max=50.0, a_M=5.0, b_m=1.0, b_M=3.0)
+                                epsilon=10.0, K_max=50.0, a_M=5.0, b_m=0.5, b_M=1.5)
     planned = assert_large_gain_follows_4_5_to_4_8(ctrl, SIGNS, WIDE_BOUNDS)
-    assert planned == [6, 1, 1, 1, 1, 4, 1]
+    assert planned == [5, 1, 1, 1, 1, 3, 1]
 
 
 def test_table_7_5_adaptive_twisting_like_beats_standard():

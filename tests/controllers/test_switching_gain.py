@@ -21,7 +21,12 @@ from slidingmode.controllers.switching_gain import (
 from slidingmode.controllers.tuning import Bounds
 from slidingmode.errors import ParameterError, TheoremConditionWarning
 from slidingmode.plants.double_integrators import PerturbedDoubleIntegrator
-from tests.controllers.large_gain import SIGNS, WIDE_BOUNDS, assert_large_gain_follows_4_5_to_4_8
+from tests.controllers.large_gain import (
+    SIGNS,
+    WIDE_BOUNDS,
+    assert_large_gain_follows_4_5_to_4_8,
+    planned_samples,
+)
 from tests.controllers.order_fit import ORDER_TOLERANCE, fitted_order, steady_max
 
 TABLE_5_1 = Bounds(a_M=5.0, b_m=1.0, b_M=1.0)
@@ -168,32 +173,43 @@ def test_twisting_like_samples_formula():
         expected = max(math.floor(2 * alpha * (n_large * KMmin + n_small * Kmin) / KMmax - 1), 1)
         assert twisting_like_samples(n_large, n_small, 15.0, 5.0, 5.0, 1.0, 1.0) == expected
     assert twisting_like_samples(0, 40, 4.0, 5.0, 5.0, 1.0, 1.0) == 1  # K_m^min < 0
+    # K_m^min = 0.5, small but positive: (4.6) still applies, 12 samples after 4000 small ones
+    assert twisting_like_samples(0, 4000, 5.5, 5.0, 5.0, 1.0, 1.0) == planned_samples(
+        0, 4000, 5.5, 5.0, TABLE_5_1) == 12
+    # K_m = a_M = 0 (an adaptive gain fallen to 0): alpha of (4.7) would be 0/0; one sample
+    # on both paths (numpy scalars, as the Python path's cores get them)
+    args = np.array([0.0, 40.0, 0.0, 5.0, 0.0, 1.0, 1.0])
+    assert twisting_like_samples(*args) == twisting_like_samples.py_func(*args) == 1
 
 
 def test_twisting_like_large_gain_with_b_M_above_b_m():
     """(4.5)-(4.8) with b_M = 3 b_m: K_m^min and K_M^min take b_m, K_M^max takes b_M (3.6)."""
-    ctrl = TwistingLike(Te=0.01, K_m=50.0, gamma=6.0, a_M=5.0, b_m=1.0, b_M=3.0)
+    ctrl = TwistingLike(Te=0.01, K_m=50.0, gamma=6.0, a_M=5.0, b_m=0.5, b_M=1.5)
     planned = assert_large_gain_follows_4_5_to_4_8(ctrl, SIGNS, WIDE_BOUNDS)
-    assert planned == [6, 1, 1, 1, 1, 4, 1]  # one tau_4 cut short: 2 of 4 samples applied
+    assert planned == [5, 1, 1, 1, 1, 3, 1]  # tau_6 cut short: 2 of its 3 samples applied
 
 
+@pytest.mark.parametrize("path", ["compiled", "python"])
 @pytest.mark.parametrize("form", ["switching-gain", "standard"])
-def test_twisting_info_is_the_applied_gain_and_3_34(form):
+def test_twisting_info_is_the_applied_gain_and_3_34(form, path):
     """``large`` is 1 exactly on T_H = {sign(z1) sign(z2) = 1} (3.34), also where z1 or z2
     is 0; ``K`` is the gain of (3.2) in the switching-gain form (3.33) and the magnitude
-    of the input in the standard form (3.30)."""
+    of the input in the standard form (3.30). The same on the Python path, whose core
+    divides as Python does (a zero divisor raises there)."""
     ctrl = Twisting(Te=0.01, **GAINS, form=form)
+    core = type(ctrl).core if path == "compiled" else type(ctrl).core.py_func
     K1, K2 = standard_gains(15.0, 5.0)
     for z1, z2 in itertools.product([-2.0, -0.0, 0.0, 3.0], repeat=2):
-        u = ctrl.step(0.0, [z1, z2])
+        info, u = np.zeros(2), np.zeros(1)
+        core(0.0, np.array([z1, z2]), ctrl.params, ctrl.state, info, u)
         in_T_H = np.sign(z1) * np.sign(z2) == 1.0
         K = 75.0 if in_T_H else 15.0
         if form == "standard":
-            assert u == -K1 * np.sign(z1) - K2 * np.sign(z2)  # (3.30)
-            K = abs(u)
+            assert u[0] == -K1 * np.sign(z1) - K2 * np.sign(z2)  # (3.30)
+            K = abs(u[0])
         else:
-            assert u == -K * np.sign(z1)  # (3.33)
-        assert ctrl.info == {"K": K, "large": 1.0 if in_T_H else 0.0}, (z1, z2)
+            assert u[0] == -K * np.sign(z1)  # (3.33)
+        assert info.tolist() == [K, 1.0 if in_T_H else 0.0], (z1, z2)
 
 
 def test_standard_and_switching_gain_forms():
