@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -153,3 +154,19 @@ def test_gains_of_10_35_settle_to_lam_alpha_and_U_M_stays_optional() -> None:
     assert limited.params[2] == 1.0 and limited.state.tolist() == [0.5]
     with pytest.raises(AttributeError, match="replace"):
         ctrl.lam = 1.0
+
+
+def test_levants_lambda_bound_holds_at_extreme_bounds() -> None:
+    """Found by slidingmode fuzz: b_m = 1e-300 made b_m^3 underflow to 0 (ZeroDivisionError)."""
+    def lam_bound(**bounds: float) -> float:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ctrl = SuperTwisting(Te=0.01, lam=2.0, alpha=3.0, **bounds)
+        return next(c.rhs for c in ctrl.conditions(Bounds(**bounds)) if c.name == "lambda")
+
+    C, b_m, b_M, alpha = 1.5, 2.0, 3.0, 3.0
+    closed = math.sqrt(4 * C * b_M * (b_m * alpha + C) / (b_m**3 * (b_m * alpha - C)))
+    assert lam_bound(C=C, b_m=b_m, b_M=b_M) == pytest.approx(closed, rel=1e-15)
+    assert lam_bound(C=0.0, b_m=1e-300, b_M=1.0) == 0.0  # nothing to reject
+    assert lam_bound(C=1e-301, b_m=1e-300, b_M=1.0) == pytest.approx(6.539007622694378e299)
+    assert lam_bound(C=4.0, b_m=1.0, b_M=1.0) == math.inf  # alpha <= C/b_m: no lambda

@@ -155,9 +155,11 @@ class SuperTwisting(Controller):
     def conditions(self, bounds: Bounds) -> list[Condition]:
         """alpha > C/b_m (1.38), Levant's lambda bound and, with U_M, |a/b| < U_M (1.37)."""
         C, b_m, b_M = bounds.require("C", "b_m", "b_M")
-        margin = b_m * self.alpha - C
-        lam_min = (math.sqrt(4.0 * C * b_M * (b_m * self.alpha + C) / (b_m**3 * margin))
-                   if margin > 0.0 else math.inf)
+        # Levant's sqrt(4 C b_M (b_m alpha + C) / (b_m^3 (b_m alpha - C))), written with
+        # c = C/b_m so that no product under- or overflows for extreme bounds
+        c = C / b_m
+        lam_min = (2.0 * math.sqrt(c * b_M * (self.alpha + c) / (self.alpha - c)) / b_m
+                   if self.alpha > c else math.inf)
         conds = [
             condition("alpha", "alpha > C/b_m", self.alpha, ">", C / b_m, "(1.38)"),
             condition("lambda",
