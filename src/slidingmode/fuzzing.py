@@ -384,14 +384,14 @@ def fuzz_class(cls: type, kind: str, budget: int = DEFAULT_BUDGET, seed: int = 0
     ctx = ctx or {}
     try:
         base = _fuzz_valid(cls, kind, ctx, budget, seed, out)
+        if base is not None:
+            _fuzz_bad(cls, base, out)
+            if kind == "controller":
+                out.bound = math.isfinite(_build(cls, base).control_bound(1, 1.0))
     except ParameterError as exc:  # a parameter the fuzzer cannot draw
         out.failures.append(str(exc))
-        return out
-    if base is not None:
-        _fuzz_bad(cls, base, out)
-        if kind == "controller":
-            block = _build(cls, base)
-            out.bound = math.isfinite(block.control_bound(1, 1.0))
+    except Exception as exc:  # a check that raises something else stops this block only
+        out.failures.append(f"the fuzzer stopped: {type(exc).__name__}: {exc}")
     return out
 
 

@@ -3,7 +3,8 @@
 Runs over ``registry.ids(kind)`` for every kind: a new block is covered as
 soon as it registers (controllers with the contract test's examples, the
 others with their defaults and the values of ``REQUIRED``), and a scheme
-fails until ``SCHEME_LOOPS`` gives the loop it belongs in.
+fails until :func:`slidingmode.fuzzing.context` gives the loop it belongs in
+(the operating points and loops are the fuzzer's, so both check the same).
 """
 
 from __future__ import annotations
@@ -15,45 +16,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from slidingmode import BlockError, ParameterError, check_block, registry
-from slidingmode.controllers.switching_gain import Twisting
-from slidingmode.differentiators.levant import Levant
+from slidingmode import BlockError, ParameterError, check_block, fuzzing, registry
 from slidingmode.errors import TheoremConditionWarning
 from slidingmode.plants.double_integrators import PerturbedDoubleIntegrator
-from slidingmode.plants.electropneumatic import Electropneumatic
-from slidingmode.plants.helicopter import Helicopter3DOF
-from slidingmode.plants.pendulum import Pendulum
-from slidingmode.schemes.electropneumatic_benchmark import INITIAL_STATE, benchmark_loop
-from slidingmode.schemes.helicopter import attitude_loops
 from tests.contract.test_controller_contract import EXAMPLES, TE
 from tests.plants.test_block_parameters import build
-
-#: a state inside each plant's physical domain, around which the inputs are drawn
-PLANT_STATES: dict[type, tuple[float, ...]] = {
-    Electropneumatic: INITIAL_STATE,
-    Helicopter3DOF: (-0.48, 0.0, 0.0, 0.0, 0.0, 0.0),
-    Pendulum: (0.1, 0.0),
-}
-
-
-def _electropneumatic(controller_id: str) -> dict[str, Any]:
-    loop = benchmark_loop(controller_id)
-    return {"plant": loop["plant"], "controller": loop["controller"],
-            "estimator": loop["estimator"], "x": INITIAL_STATE}
-
-
-#: the loop each registered scheme is checked in
-SCHEME_LOOPS: dict[str, Callable[[], dict[str, Any]]] = {
-    "linear": lambda: {"plant": PerturbedDoubleIntegrator(),
-                       "controller": Twisting(Te=TE, K_m=15.0, gamma=5.0)},
-    "pendulum": lambda: {"plant": Pendulum(), "controller": Twisting(Te=TE, K_m=100.0, gamma=5.0),
-                         "estimator": Levant(Te=TE, L=500.0, order=1), "x": (0.1, 0.0)},
-    "electropneumatic-rd2": lambda: _electropneumatic("2smofc"),
-    "electropneumatic-rd3": lambda: _electropneumatic("adaptive-3smc"),
-    "helicopter-3dof": lambda: {"plant": Helicopter3DOF(),
-                                "controller": attitude_loops("super-twisting", TE),
-                                "x": PLANT_STATES[Helicopter3DOF]},
-}
 
 
 def package_ids(kind: str) -> list[str]:
@@ -83,7 +50,7 @@ def test_every_controller_passes(cid: str, kwargs: dict[str, Any]) -> None:
 @pytest.mark.parametrize("pid", package_ids("plant"))
 def test_every_plant_passes(pid: str) -> None:
     plant = build(registry.get("plant", pid))
-    check_block(plant, x=PLANT_STATES.get(type(plant)), draws=40)
+    check_block(plant, draws=40, **fuzzing.context("plant", pid))
 
 
 @pytest.mark.parametrize("eid", package_ids("estimator"))
@@ -101,8 +68,7 @@ def test_every_reference_passes(rid: str) -> None:
 
 @pytest.mark.parametrize("sid", package_ids("scheme"))
 def test_every_scheme_passes(sid: str) -> None:
-    assert sid in SCHEME_LOOPS, f"{__file__}: add the loop scheme {sid!r} is checked in"
-    loop = quiet(SCHEME_LOOPS[sid])
+    loop = fuzzing.context("scheme", sid)  # the plant, controller and estimator it serves
     check_block(build(registry.get("scheme", sid)), draws=40, **loop)
 
 

@@ -58,17 +58,11 @@ _UNITS = {"": 1, "b": 1, "k": 10**3, "kb": 10**3, "m": 10**6, "mb": 10**6, "g": 
 def parse_size(name: str, value: Any) -> int:
     """Bytes from a number or a string such as ``"2GB"``, ``"500 MiB"``, ``"1e9"``."""
     if isinstance(value, str):
-        match = re.fullmatch(r"\s*([0-9.eE+]+)\s*([a-zA-Z]*)\s*", value)
-        unit = match.group(2).lower() if match else None
-        if match is None or unit not in _UNITS:
+        match = re.fullmatch(r"\s*(\d+(?:\.\d*)?(?:[eE][+]?\d+)?)\s*([a-zA-Z]*)\s*", value)
+        if match is None or match.group(2).lower() not in _UNITS:
             raise ParameterError(f"{name}={value!r} must be a size such as 2GB, 500MiB or "
                                  "a number of bytes")
-        try:
-            number = float(match.group(1))
-        except ValueError:
-            raise ParameterError(f"{name}={value!r} must be a size such as 2GB, 500MiB or "
-                                 "a number of bytes") from None
-        value = number * _UNITS[unit]
+        value = float(match.group(1)) * _UNITS[match.group(2).lower()]
     return int(validation.positive(name, value))
 
 
