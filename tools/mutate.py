@@ -40,6 +40,7 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = Path("src/slidingmode")
@@ -82,8 +83,8 @@ TESTS: dict[str, tuple[str, ...]] = {
     "differentiators/single_channel.py": ("differentiators/test_levant_block.py",
                                           "differentiators/test_offline.py"),
     "sim/integrators.py": ("sim/test_integrators.py",),
-    "sim/kernel.py": ("sim/test_engine.py", "sim/test_kernel_entry.py",
-                      "sim/test_divergence_limits.py", "test_metrics.py"),
+    "sim/kernel.py": ("sim/test_engine.py", "sim/test_kernel_entry.py", "sim/test_batch.py",
+                      "sim/test_loop_boundaries.py", "test_metrics.py"),
     "references/sines.py": ("test_references.py",),
     "references/square.py": ("test_references.py",),
     "references/electropneumatic_benchmark.py": ("schemes/test_electropneumatic_benchmark.py",),
@@ -100,7 +101,7 @@ TESTS: dict[str, tuple[str, ...]] = {
     "schemes/helicopter.py": ("schemes/test_helicopter_scheme.py",),
 }
 
-# the operators, by the name --operator takes
+# the operators' tables (OPERATORS: the names --operator takes)
 ARITH = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
          ast.Pow: ast.Mult, ast.FloorDiv: ast.Div, ast.Mod: ast.FloorDiv}
 COMPARE = {ast.Lt: (ast.LtE, ast.GtE), ast.LtE: (ast.Lt, ast.Gt), ast.Gt: (ast.GtE, ast.LtE),
@@ -167,6 +168,7 @@ class Code:
         return self.offset + self.starts[lineno - 1] + len(line.encode()[:col].decode())
 
     def span(self, node: ast.AST) -> tuple[int, int]:
+        """The file offsets of the start and the end of ``node``."""
         return (self.position(node.lineno, node.col_offset),
                 self.position(node.end_lineno, node.end_col_offset))
 
@@ -197,15 +199,18 @@ def replaced(tree: ast.AST, index: int, change: Callable[[ast.AST], ast.AST]) ->
 
 
 def with_op(node: ast.AST, op: type) -> ast.AST:
+    """``node`` (a BinOp or AugAssign) with the operator ``op``."""
     node.op = op()
     return node
 
 
 def negated(node: ast.expr) -> ast.expr:
+    """``-node``."""
     return ast.UnaryOp(op=ast.USub(), operand=node)
 
 
 def shifted(node: ast.Subscript, by: int) -> ast.Subscript:
+    """``node`` reading ``by`` entries further: ``a[k + by]`` (a literal index is folded)."""
     index = node.slice
     if isinstance(index, ast.Constant):
         node.slice = ast.Constant(index.value + by)
@@ -281,6 +286,7 @@ def statement_changes(stmt: ast.stmt) -> Iterator[tuple[str, Callable[[ast.AST],
 
 
 def statements(body: list[ast.stmt]) -> Iterator[ast.stmt]:
+    """Every statement of ``body``, and those of the blocks of its ``if``s and loops."""
     for stmt in body:
         yield stmt
         for name in ("body", "orelse"):
@@ -442,6 +448,7 @@ def check_imports_copy(tree: Path) -> None:
 
 
 def load_equivalents() -> dict[str, dict[str, str]]:
+    """The listed equivalent mutants by id: ``{"mutant": ..., "reason": ...}``."""
     return json.loads(EQUIVALENTS.read_text()) if EQUIVALENTS.exists() else {}
 
 
@@ -477,15 +484,16 @@ def summary(results: list[Result]) -> dict[str, dict[str, float | int | None]]:
     return out
 
 
-def markdown(results: list[Result], settings: dict[str, object],
+def markdown(results: list[Result], settings: dict[str, Any],
              equivalents: dict[str, dict[str, str]]) -> str:
     """The report as a Markdown page: the scores, then every survivor and equivalent."""
-    rows = ["| module | mutants | killed | survived | equivalent | error | score |",
-            "|---|---:|---:|---:|---:|---:|---:|"]
+    rows = ["| module | mutants | of | killed | survived | equivalent | error | score |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    generated = settings["generated"]
     for module, s in summary(results).items():
         score = "-" if s["score"] is None else f"{100 * s['score']:.1f} %"
-        rows.append(f"| {module} | {s['mutants']} | {s['killed']} | {s['survived']} | "
-                    f"{s['equivalent']} | {s['error']} | {score} |")
+        rows.append(f"| {module} | {s['mutants']} | {generated[module]} | {s['killed']} | "
+                    f"{s['survived']} | {s['equivalent']} | {s['error']} | {score} |")
 
     def listing(status: str, reason: Callable[[Result], str]) -> list[str]:
         return [f"- `{r.mutant.id}` line {r.mutant.line}: `{one_line(r.mutant.original)}` -> "
@@ -502,11 +510,13 @@ def markdown(results: list[Result], settings: dict[str, object],
 
 
 def one_line(text: str) -> str:
+    """``text`` on one line, at most 120 characters, for the listings."""
     return " ".join(text.split())[:120]
 
 
-def write_report(out: Path, results: list[Result], settings: dict[str, object],
+def write_report(out: Path, results: list[Result], settings: dict[str, Any],
                  equivalents: dict[str, dict[str, str]]) -> None:
+    """Write ``mutants.json`` and ``mutants.md`` into ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     ordered = sorted(results, key=lambda r: (r.mutant.module, r.mutant.start, r.mutant.id))
     data = {"settings": settings, "modules": summary(ordered),
@@ -517,6 +527,7 @@ def write_report(out: Path, results: list[Result], settings: dict[str, object],
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    """The command line (``argv``, or sys.argv's)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--module", nargs="+", metavar="PATH",
@@ -539,6 +550,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Select the mutants, then list them or run them; 1 when a mutant survives."""
     args = parse_args(argv)
     modules = args.module or list(CORE_MODULES)
     equivalents = load_equivalents()
@@ -565,20 +577,22 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{m.id}  line {m.line}  {one_line(m.original)}  ->  "
                       f"{one_line(m.replacement)}")
             return 0
-        return campaign(args, Path(work), pristine, modules, chosen, equivalents)
+        generated = {module: sum(m.module == module for m in every) for module in modules}
+        return campaign(args, Path(work), pristine, generated, chosen, equivalents)
 
 
-def campaign(args: argparse.Namespace, work: Path, pristine: Path, modules: list[str],
+def campaign(args: argparse.Namespace, work: Path, pristine: Path, generated: dict[str, int],
              chosen: list[Mutant], equivalents: dict[str, dict[str, str]]) -> int:
-    """Test ``chosen`` in ``args.jobs`` private copies of ``pristine``; write the report."""
+    """Test ``chosen`` (of ``generated`` mutants per module) in ``args.jobs`` private copies
+    of ``pristine``; write the report."""
     check_imports_copy(pristine)
-    tests = {m: tuple(args.tests) if args.tests else TESTS[m] for m in modules}
+    tests = {m: tuple(args.tests) if args.tests else TESTS[m] for m in generated}
     started = time.monotonic()
-    settings: dict[str, object] = {
+    settings: dict[str, Any] = {
         "command": "python tools/mutate.py " + " ".join(sys.argv[1:]), "jobs": args.jobs,
         "mutants": len(chosen), "commit": git("rev-parse", "HEAD"),
         "modified_files": git("status", "--porcelain", "--untracked-files=no").splitlines(),
-        "python": sys.version.split()[0], "seconds": 0.0}
+        "python": sys.version.split()[0], "generated": generated, "seconds": 0.0}
     used = sorted({m.module for m in chosen})
     # the unmutated tests must pass, and their time bounds a mutant's (which may hang)
     timeouts = {}
@@ -633,6 +647,7 @@ def campaign(args: argparse.Namespace, work: Path, pristine: Path, modules: list
 
 
 def git(*args: str) -> str:
+    """The output of ``git args`` in the repository (empty outside a checkout)."""
     return subprocess.run(["git", *args], cwd=ROOT, text=True, capture_output=True).stdout.rstrip()
 
 

@@ -191,3 +191,20 @@ def test_the_eigenvalue_gain_places_exp_te_mu_r_down_to_a_vanishing_error(error:
     roots = np.roots(np.concatenate(([1.0], d.nonrecursive_gains)))
     wanted = np.exp(Te * (L / error) ** (1.0 / (n + 1)) * roots)
     np.testing.assert_allclose(np.poly(closed), np.poly(wanted).real, atol=1e-12)
+
+
+@pytest.mark.parametrize("discretization", ["euler", "taylor"])
+def test_the_recursive_form_steps_as_the_non_recursive_one(discretization: str) -> None:
+    """(1.50) and (1.51) are the same equations: from states far from convergence (where
+    the recursive form loses no digits) one step of each gives the same state."""
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        z, f = rng.uniform(-3.0, 3.0, 4), rng.uniform(-3.0, 3.0)
+        steps = []
+        for form in ("non-recursive", "recursive"):
+            d = Levant(Te=0.01, L=2.0, order=3, form=form, discretization=discretization)
+            d.reset(0.0)
+            d.state[:4] = z
+            d.step(0.0, f)
+            steps.append(d.step(0.01, math.nan)[:4])
+        np.testing.assert_allclose(steps[1], steps[0], rtol=1e-12, atol=1e-12)
