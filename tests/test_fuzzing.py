@@ -148,3 +148,14 @@ def test_the_bad_parameters_the_fuzzer_found_are_refused(kind, id, values, name)
 
     with pytest.raises(ParameterError, match=rf"^{name}\b"):
         registry.get(kind, id)(**values)
+
+
+def test_the_helicopter_gust_is_the_same_bits_on_both_paths() -> None:
+    # found by the default fuzz (40 821 inputs in): sin(.) ** 2 rounded otherwise in Python
+    from slidingmode.plants.helicopter import Helicopter3DOF, gust_profile
+
+    p = Helicopter3DOF(gust_start=1.1547819846894583).params
+    ts = np.random.default_rng(0).uniform(1.2, 11.0, 20_000)
+    compiled = np.array([gust_profile(t, p) for t in ts])
+    python = np.array([gust_profile.py_func(t, p) for t in ts])
+    assert compiled.tobytes() == python.tobytes()

@@ -28,7 +28,8 @@ def gust_profile(t, p):
     s = (t - p[GUST_START]) / p[GUST_DURATION]
     if s <= 0.0 or s >= 1.0:
         return 0.0
-    return math.sin(math.pi * s) ** 2
+    v = math.sin(math.pi * s)
+    return v * v  # not ** 2: numba multiplies, Python's pow rounds otherwise (slidingmode fuzz)
 
 
 @compiled
