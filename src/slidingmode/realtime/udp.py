@@ -1,18 +1,7 @@
 """UdpIO: the controller's end of a UDP link to a plant, in the packets of packet.py.
 
-The exchange is lockstep (:mod:`slidingmode.realtime.lockstep`), one datagram each way
-per sample::
-
-    controller                         plant
-    HELLO                 ->                             (repeated until answered)
-                          <-  READY (Te, dt, n_y, n_x, n_w)
-    START (origin)        ->
-                          <-  MEASUREMENT seq 0          (at the origin)
-    COMMAND seq k (w_k)   ->
-                          <-  MEASUREMENT seq k + 1      (at (k + 1) Te)
-    ...
-    STOP                  ->
-                          <-  STOPPED (the plant's timing)
+One datagram carries one packet, each way per sample, in the lockstep exchange
+drawn in :mod:`slidingmode.realtime.lockstep`.
 
 :meth:`UdpIO.read` returns the measurement of the current sample and
 :meth:`UdpIO.write` sends its command, so a :class:`UdpIO` is the ``io`` of
